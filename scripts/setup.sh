@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Sets up a fresh checkout: npm packages, and the Python training environment in .venv.
+# Safe to run again; each step is skipped when already current.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+log() { printf '\n== %s\n' "$*"; }
+
+log "npm packages"
+npm ci --no-audit --no-fund
+
+log "Python training environment (.venv, pinned in training/pyproject.toml)"
+PYTHON=${PYTHON:-python3.11}
+command -v "$PYTHON" >/dev/null || PYTHON=python3
+if [ ! -x .venv/bin/python ]; then
+  "$PYTHON" -m venv .venv
+fi
+.venv/bin/python -m pip install --quiet --upgrade pip
+.venv/bin/python -m pip install --quiet -e 'training[test]'
+.venv/bin/python -c 'import torch, onnx, onnxruntime, scipy; print("torch", torch.__version__, "onnxruntime", onnxruntime.__version__)'

@@ -1,0 +1,37 @@
+/** The `rlanimate` command line. */
+import { UsageError } from './errors.ts';
+import { fkCommand, fkUsage } from './fkCommand.ts';
+import { metricsCommand, metricsUsage } from './metricsCommand.ts';
+
+const commands: Record<string, (argv: string[]) => string> = {
+  metrics: metricsCommand,
+  fk: fkCommand,
+};
+
+const usage = ['usage:', `  ${metricsUsage}`, `  ${fkUsage}`].join('\n');
+
+/** Runs one command; returns the exit code. */
+export function run(argv: string[], out = process.stdout, err = process.stderr): number {
+  const [name, ...rest] = argv;
+  if (name === undefined || name === '--help' || name === '-h') {
+    out.write(usage + '\n');
+    return name === undefined ? 2 : 0;
+  }
+  const command = commands[name];
+  if (!command) {
+    err.write(`rlanimate: unknown command '${name}'\n${usage}\n`);
+    return 2;
+  }
+  try {
+    out.write(command(rest) + '\n');
+    return 0;
+  } catch (e) {
+    // parseArgs reports unknown or malformed options with ERR_PARSE_ARGS_* codes.
+    const code = (e as NodeJS.ErrnoException).code ?? '';
+    if (e instanceof UsageError || code.startsWith('ERR_PARSE_ARGS')) {
+      err.write(`rlanimate ${name}: ${(e as Error).message.replace(/\s*\n\s*/g, ' ')}\n`);
+      return 2;
+    }
+    throw e;
+  }
+}

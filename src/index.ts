@@ -1,0 +1,2 @@
+export * from './rig/index.ts';
+export * from './metrics/index.ts';

@@ -1,0 +1,3 @@
+export * from './sequence.ts';
+export * from './savgol.ts';
+export * from './metrics.ts';

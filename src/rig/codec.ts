@@ -1,0 +1,121 @@
+/**
+ * The action codec: 45 numbers in [0, 1] to and from local rotations of the 15 action joints.
+ * Each joint's local rotation is neutral * exp(v), v the log-map delta in the joint's neutral
+ * frame; each component of v maps linearly from [lo, hi] to [0, 1]. Every corner of the range
+ * box stays below pi in norm so the log map is one-to-one (as training/rlanimate/codec.py).
+ */
+import { exp, inv, log, mul, type Vec } from './quat.ts';
+import type { Rig } from './rig.ts';
+
+export const MAX_CORNER_NORM = Math.PI - 1e-3;
+
+export interface ActionCodec {
+  /** Rig indices of the action joints. */
+  readonly joints: Int32Array;
+  /** [K * 4] neutral local rotations of the action joints. */
+  readonly neutral: Float64Array;
+  /** [K * 3 * 2] lo, hi per component. */
+  readonly ranges: Float64Array;
+  readonly size: number;
+}
+
+export function checkRanges(ranges: Vec): void {
+  if (ranges.length % 6 !== 0)
+    throw new Error(`action ranges: ${ranges.length} numbers is not 6 per joint`);
+  for (let j = 0; j < ranges.length / 6; j++) {
+    let cornerSq = 0;
+    for (let c = 0; c < 3; c++) {
+      const lo = ranges[j * 6 + c * 2],
+        hi = ranges[j * 6 + c * 2 + 1];
+      if (!Number.isFinite(lo) || !Number.isFinite(hi))
+        throw new Error(`action ranges of joint ${j} must be finite numbers`);
+      if (hi <= lo) throw new Error(`action range of joint ${j} has hi <= lo`);
+      const m = Math.max(Math.abs(lo), Math.abs(hi));
+      cornerSq += m * m;
+    }
+    if (Math.sqrt(cornerSq) > MAX_CORNER_NORM) {
+      throw new Error(
+        `action ranges of joint ${j} reach ${Math.sqrt(cornerSq).toFixed(3)} rad; the log map needs every corner below pi`,
+      );
+    }
+  }
+}
+
+export function createCodec(joints: Int32Array, neutral: Vec, ranges: Vec): ActionCodec {
+  checkRanges(ranges);
+  if (neutral.length !== joints.length * 4 || ranges.length !== joints.length * 6) {
+    throw new Error(
+      `action codec: ${joints.length} joints need ${joints.length * 4} neutral and ${joints.length * 6} range numbers`,
+    );
+  }
+  return {
+    joints,
+    neutral: Float64Array.from(neutral),
+    ranges: Float64Array.from(ranges),
+    size: joints.length * 3,
+  };
+}
+
+export function defaultCodec(rig: Rig): ActionCodec {
+  const neutral = new Float64Array(rig.actionJoints.length * 4);
+  rig.actionJoints.forEach((j, k) => neutral.set(rig.neutral.subarray(j * 4, j * 4 + 4), k * 4));
+  return createCodec(rig.actionJoints, neutral, rig.defaultRanges);
+}
+
+const _v = new Float64Array(3);
+const _q = new Float64Array(4);
+
+/** Writes joint k's decoded local rotation to out[o..o+4]. */
+function decodeJoint(codec: ActionCodec, action: Vec, k: number, out: Vec, o: number): void {
+  const r = codec.ranges;
+  for (let c = 0; c < 3; c++) {
+    const lo = r[(k * 3 + c) * 2],
+      hi = r[(k * 3 + c) * 2 + 1];
+    _v[c] = lo + action[k * 3 + c] * (hi - lo);
+  }
+  exp(_q, 0, _v, 0);
+  mul(out, o, codec.neutral, k * 4, _q, 0);
+}
+
+/** action [3K] in [0, 1] -> local rotations [K * 4] of the action joints. */
+export function decodeAction(
+  codec: ActionCodec,
+  action: Vec,
+  out: Vec = new Float64Array(codec.joints.length * 4),
+): Vec {
+  for (let k = 0; k < codec.joints.length; k++) decodeJoint(codec, action, k, out, k * 4);
+  return out;
+}
+
+/** Local rotations [K * 4] of the action joints -> action [3K] (not clamped). */
+export function encodeAction(
+  codec: ActionCodec,
+  rotations: Vec,
+  out: Vec = new Float64Array(codec.size),
+): Vec {
+  const r = codec.ranges;
+  for (let k = 0; k < codec.joints.length; k++) {
+    inv(_q, 0, codec.neutral, k * 4);
+    mul(_q, 0, _q, 0, rotations, k * 4);
+    log(_v, 0, _q, 0);
+    for (let c = 0; c < 3; c++) {
+      const lo = r[(k * 3 + c) * 2],
+        hi = r[(k * 3 + c) * 2 + 1];
+      out[k * 3 + c] = (_v[c] - lo) / (hi - lo);
+    }
+  }
+  return out;
+}
+
+/** Full local pose [J * 4]: decoded action joints, neutral rotation everywhere else. */
+export function poseFromAction(
+  rig: Rig,
+  codec: ActionCodec,
+  action: Vec,
+  out: Vec = new Float64Array(rig.joints.length * 4),
+): Vec {
+  for (let i = 0; i < rig.neutral.length; i++) out[i] = rig.neutral[i];
+  for (let k = 0; k < codec.joints.length; k++)
+    decodeJoint(codec, action, k, out, codec.joints[k] * 4);
+  return out;
+}

@@ -1,0 +1,48 @@
+/**
+ * Forward kinematics over a parents array; the root sits at the origin of the root frame.
+ * Offsets are in world axes of the identity-rest rig, so each joint is its parent's position
+ * plus the parent's global rotation applied to the offset.
+ */
+import { mul, mulVec, type Vec } from './quat.ts';
+import type { Rig } from './rig.ts';
+
+export interface PoseBuffers {
+  /** [J * 4] global rotations. */
+  rotations: Float64Array;
+  /** [J * 3] global positions. */
+  positions: Float64Array;
+}
+
+export function createPoseBuffers(jointCount: number): PoseBuffers {
+  return {
+    rotations: new Float64Array(jointCount * 4),
+    positions: new Float64Array(jointCount * 3),
+  };
+}
+
+/** Fills `out` from local rotations [J * 4]. Allocates nothing. */
+export function fk(out: PoseBuffers, local: Vec, offsets: Vec, parents: Int32Array): PoseBuffers {
+  const { rotations, positions } = out;
+  for (let j = 0; j < parents.length; j++) {
+    const p = parents[j];
+    if (p < 0) {
+      for (let k = 0; k < 4; k++) rotations[j * 4 + k] = local[j * 4 + k];
+      positions[j * 3] = positions[j * 3 + 1] = positions[j * 3 + 2] = 0;
+      continue;
+    }
+    mul(rotations, j * 4, rotations, p * 4, local, j * 4);
+    mulVec(positions, j * 3, rotations, p * 4, offsets, j * 3);
+    positions[j * 3] += positions[p * 3];
+    positions[j * 3 + 1] += positions[p * 3 + 1];
+    positions[j * 3 + 2] += positions[p * 3 + 2];
+  }
+  return out;
+}
+
+export function fkRig(
+  rig: Rig,
+  local: Vec,
+  out = createPoseBuffers(rig.joints.length),
+): PoseBuffers {
+  return fk(out, local, rig.offsets, rig.parents);
+}

@@ -1,0 +1,24 @@
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+FIXTURES = REPO / "tests" / "fixtures"
+SHARED = REPO.parent / "shared"
+
+
+def load_fixture(name: str) -> dict:
+    return json.loads((FIXTURES / name).read_text())
+
+
+@pytest.fixture
+def shared_dir() -> Path:
+    """../shared beside the checkout: skipped visibly where absent, a failure under CI's
+    RLANIMATE_REQUIRE_SHARED=1."""
+    if (SHARED / "mixamo").is_dir():
+        return SHARED
+    if os.environ.get("RLANIMATE_REQUIRE_SHARED") == "1":
+        pytest.fail(f"RLANIMATE_REQUIRE_SHARED=1 but {SHARED / 'mixamo'} is missing")
+    pytest.skip(f"../shared/mixamo not found at {SHARED}: skipping tests on real Mixamo data")

@@ -1,0 +1,1 @@
+"""RLAnimate: data-driven reinforcement learning for virtual character animation (training side)."""
