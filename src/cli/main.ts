@@ -1,14 +1,16 @@
 /** The `rlanimate` command line. */
 import { UsageError } from './errors.ts';
+import { datasetCommand, datasetUsage } from './datasetCommand.ts';
 import { fkCommand, fkUsage } from './fkCommand.ts';
 import { metricsCommand, metricsUsage } from './metricsCommand.ts';
 
 const commands: Record<string, (argv: string[]) => string> = {
   metrics: metricsCommand,
   fk: fkCommand,
+  dataset: datasetCommand,
 };
 
-const usage = ['usage:', `  ${metricsUsage}`, `  ${fkUsage}`].join('\n');
+const usage = ['usage:', `  ${metricsUsage}`, `  ${fkUsage}`, `  ${datasetUsage}`].join('\n');
 
 /** Runs one command; returns the exit code. */
 export function run(argv: string[], out = process.stdout, err = process.stderr): number {

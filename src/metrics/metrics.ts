@@ -17,8 +17,7 @@ export const SG_ORDER = 3;
 export const PENALTY_BASE = 1.01;
 export const FPS = 30;
 const SIDE = { left: 0, right: 5 } as const;
-const ARM = 1,
-  WRIST = 3,
+const WRIST = 3,
   INDEX = 4;
 
 const filter = createSavgol(SG_WINDOW, SG_ORDER);
@@ -91,20 +90,35 @@ export function wristJerk(x: PositionSequence, fps = FPS): number {
   return sum / count;
 }
 
-/** The frame of greatest arm extension: shoulder joint to index base distance. */
+export const APEX_BAND = 0.9;
+
+/**
+ * The frame of greatest arm extension: the middle of the longest run of frames in which the index
+ * base is at least 90% of its greatest distance from where it starts (as metrics.py: a relaxed
+ * arm is as straight as a pointing one, and the farthest single frame is often an overshoot).
+ */
 export function apexFrame(x: PositionSequence, arm: 'left' | 'right'): number {
-  const s = SIDE[arm];
-  let best = 0,
-    bestReach = -1;
+  const i = (SIDE[arm] + INDEX) * 3;
+  const reach = new Float64Array(x.frames);
   for (let t = 0; t < x.frames; t++) {
-    const a = t * FRAME_SIZE + (s + ARM) * 3,
-      i = t * FRAME_SIZE + (s + INDEX) * 3;
-    const reach = Math.hypot(
-      x.data[i] - x.data[a],
-      x.data[i + 1] - x.data[a + 1],
-      x.data[i + 2] - x.data[a + 2],
+    const o = t * FRAME_SIZE + i;
+    reach[t] = Math.hypot(
+      x.data[o] - x.data[i],
+      x.data[o + 1] - x.data[i + 1],
+      x.data[o + 2] - x.data[i + 2],
     );
-    if (reach > bestReach) [best, bestReach] = [t, reach];
+  }
+  const band = APEX_BAND * Math.max(...reach);
+  let best = 0,
+    bestLength = 0,
+    start = -1;
+  for (let t = 0; t <= x.frames; t++) {
+    const on = t < x.frames && reach[t] >= band;
+    if (on && start < 0) start = t;
+    else if (!on && start >= 0) {
+      if (t - start > bestLength) [best, bestLength] = [Math.floor((start + t - 1) / 2), t - start];
+      start = -1;
+    }
   }
   return best;
 }

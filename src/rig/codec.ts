@@ -1,13 +1,14 @@
 /**
  * The action codec: 45 numbers in [0, 1] to and from local rotations of the 15 action joints.
  * Each joint's local rotation is neutral * exp(v), v the log-map delta in the joint's neutral
- * frame; each component of v maps linearly from [lo, hi] to [0, 1]. Every corner of the range
- * box stays below pi in norm so the log map is one-to-one (as training/rlanimate/codec.py).
+ * frame; each component of v maps linearly from [lo, hi] to [0, 1]. Components stay inside
+ * (-pi, pi); encode(decode(a)) = a wherever the decoded delta is shorter than pi, which covers
+ * every pose of the training data (as training/rlanimate/codec.py).
  */
 import { exp, inv, log, mul, type Vec } from './quat.ts';
 import type { Rig } from './rig.ts';
 
-export const MAX_CORNER_NORM = Math.PI - 1e-3;
+export const MAX_COMPONENT = Math.PI - 1e-3;
 
 export interface ActionCodec {
   /** Rig indices of the action joints. */
@@ -23,20 +24,15 @@ export function checkRanges(ranges: Vec): void {
   if (ranges.length % 6 !== 0)
     throw new Error(`action ranges: ${ranges.length} numbers is not 6 per joint`);
   for (let j = 0; j < ranges.length / 6; j++) {
-    let cornerSq = 0;
     for (let c = 0; c < 3; c++) {
       const lo = ranges[j * 6 + c * 2],
         hi = ranges[j * 6 + c * 2 + 1];
       if (!Number.isFinite(lo) || !Number.isFinite(hi))
         throw new Error(`action ranges of joint ${j} must be finite numbers`);
       if (hi <= lo) throw new Error(`action range of joint ${j} has hi <= lo`);
-      const m = Math.max(Math.abs(lo), Math.abs(hi));
-      cornerSq += m * m;
-    }
-    if (Math.sqrt(cornerSq) > MAX_CORNER_NORM) {
-      throw new Error(
-        `action ranges of joint ${j} reach ${Math.sqrt(cornerSq).toFixed(3)} rad; the log map needs every corner below pi`,
-      );
+      if (Math.abs(lo) > MAX_COMPONENT || Math.abs(hi) > MAX_COMPONENT) {
+        throw new Error(`action ranges of joint ${j} reach past pi, outside the log map's domain`);
+      }
     }
   }
 }

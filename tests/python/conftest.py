@@ -22,3 +22,23 @@ def shared_dir() -> Path:
     if os.environ.get("RLANIMATE_REQUIRE_SHARED") == "1":
         pytest.fail(f"RLANIMATE_REQUIRE_SHARED=1 but {SHARED / 'mixamo'} is missing")
     pytest.skip(f"../shared/mixamo not found at {SHARED}: skipping tests on real Mixamo data")
+
+
+@pytest.fixture(scope="session")
+def procedural_dataset(tmp_path_factory) -> Path:
+    """The procedural dataset (seed 1) built by the TypeScript CLI, as a user would build it."""
+    import subprocess
+
+    out = tmp_path_factory.mktemp("data") / "procedural"
+    cmd = [
+        "node",
+        str(REPO / "bin" / "rlanimate.mjs"),
+        "dataset",
+        "--source",
+        "procedural",
+        "--out",
+        str(out),
+    ]
+    result = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    return out

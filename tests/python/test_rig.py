@@ -53,5 +53,5 @@ def test_default_ranges_fit_the_log_map():
     check_ranges(RIG.default_ranges)
     too_wide = RIG.default_ranges.clone()
     too_wide[0] = torch.tensor([-math.pi, math.pi])
-    with pytest.raises(ValueError, match="below pi"):
+    with pytest.raises(ValueError, match="past pi"):
         check_ranges(too_wide)

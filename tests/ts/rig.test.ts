@@ -19,7 +19,7 @@ describe('canonical rig', () => {
     const wide = Float64Array.from(rig.defaultRanges);
     wide[0] = -Math.PI;
     wide[1] = Math.PI;
-    expect(() => checkRanges(wide)).toThrow(/joint 0 .*below pi/);
+    expect(() => checkRanges(wide)).toThrow(/joint 0 reach past pi/);
     expect(() => checkRanges([0, 1, 0, Number.NaN, 0, 1])).toThrow(/finite/);
     expect(() => checkRanges([1, 0, 0, 1, 0, 1])).toThrow(/hi <= lo/);
   });

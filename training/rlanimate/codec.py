@@ -4,8 +4,10 @@ Each action joint's local rotation is q = neutral * exp(v), v the scaled axis-an
 of its delta from the neutral rotation, in the joint's neutral frame. Each component of v maps
 linearly from its range [lo, hi] onto [0, 1], the support of the Beta distribution.
 
-The log map is one-to-one only for |v| < pi, so `check_ranges` requires every corner of the
-range box to stay below pi in norm; then encode(decode(a)) == a for every a in [0, 1]^45.
+The log map is one-to-one only for |v| < pi: encode(decode(a)) == a holds wherever the decoded
+delta is shorter than pi, which covers every pose in the training data (a joint never turns
+half a revolution from neutral). `check_ranges` keeps every component inside (-pi, pi); corners
+of a joint's box may reach past pi, where decode still gives a valid rotation.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import torch
 from . import quat
 from .rig import Rig
 
-MAX_CORNER_NORM = math.pi - 1e-3
+MAX_COMPONENT = math.pi - 1e-3
 
 
 @dataclass(frozen=True)
@@ -50,20 +52,16 @@ class ActionCodec:
 
 
 def check_ranges(ranges: torch.Tensor) -> None:
-    """Raise ValueError when a range is empty or its box reaches past the log map's domain."""
+    """Raise ValueError when a range is not finite, empty, or reaches past (-pi, pi)."""
     r = ranges.reshape(-1, 3, 2)
     if not torch.isfinite(r).all():
         raise ValueError("action ranges must be finite numbers")
     if (r[..., 1] <= r[..., 0]).any():
         bad = int((r[..., 1] <= r[..., 0]).any(-1).nonzero()[0])
         raise ValueError(f"action range of joint {bad} has hi <= lo")
-    corner = r.abs().amax(-1).norm(dim=-1)
-    if (corner > MAX_CORNER_NORM).any():
-        bad = int((corner > MAX_CORNER_NORM).nonzero()[0])
-        raise ValueError(
-            f"action ranges of joint {bad} reach {float(corner[bad]):.3f} rad; "
-            f"the log map needs every corner below pi"
-        )
+    if (r.abs() > MAX_COMPONENT).any():
+        bad = int((r.abs() > MAX_COMPONENT).flatten(1).any(-1).nonzero()[0])
+        raise ValueError(f"action ranges of joint {bad} reach past pi, outside the log map's domain")
 
 
 def default_codec(rig: Rig) -> ActionCodec:
@@ -77,3 +75,32 @@ def pose_from_action(action: torch.Tensor, rig: Rig, codec: ActionCodec) -> torc
     pose = rig.neutral.to(action.dtype).expand(*batch, -1, -1).clone()
     pose[..., codec.joints, :] = codec.decode(action)
     return pose
+
+
+def log_deltas(rotations: torch.Tensor, neutral: torch.Tensor) -> torch.Tensor:
+    """Log-map deltas [..., K * 3] of action-joint rotations [..., K, 4] from their neutral."""
+    v = quat.log(quat.mul(quat.inv(neutral.to(rotations.dtype)), rotations))
+    return v.reshape(*rotations.shape[:-2], -1)
+
+
+def measure_ranges(deltas: torch.Tensor, margin: float = 0.1, min_width: float = 0.2) -> torch.Tensor:
+    """Per-component ranges [K * 3, 2] covering the deltas [N, K * 3] measured on training data,
+    widened by `margin` of their span (plus 0.02 rad) on each side and to at least `min_width`,
+    and kept inside (-pi, pi)."""
+    lo = deltas.amin(0)
+    hi = deltas.amax(0)
+    pad = margin * (hi - lo) + 0.02
+    lo, hi = lo - pad, hi + pad
+    short = (hi - lo) < min_width
+    centre = 0.5 * (lo + hi)
+    lo = torch.where(short, centre - min_width / 2, lo).clamp(min=-MAX_COMPONENT)
+    hi = torch.where(short, centre + min_width / 2, hi).clamp(max=MAX_COMPONENT)
+    return torch.stack((lo, hi), -1)
+
+
+def fitted_codec(rig: Rig, rotations: torch.Tensor) -> ActionCodec:
+    """A codec whose ranges fit action-joint rotations [N, K, 4] gathered from training clips."""
+    neutral = rig.neutral[rig.action_joints]
+    ranges = measure_ranges(log_deltas(rotations, neutral))
+    check_ranges(ranges)
+    return ActionCodec(rig.action_joints, neutral, ranges)

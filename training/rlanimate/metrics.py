@@ -17,7 +17,7 @@ PENALTY_BASE = 1.01
 FPS = 30
 # Description-joint order (rig descriptionJoints): per side Shoulder, Arm, ForeArm, Hand, HandIndex1.
 _SIDE = {"left": 0, "right": 5}
-_ARM, _WRIST, _INDEX = 1, 3, 4
+_WRIST, _INDEX = 3, 4
 
 
 class MetricInputError(ValueError):
@@ -89,11 +89,28 @@ def wrist_jerk(x: np.ndarray, fps: float = FPS) -> float:
     return float(np.linalg.norm(jerk, axis=-1).mean())
 
 
+APEX_BAND = 0.9
+
+
 def apex_frame(x: np.ndarray, arm: Literal["left", "right"]) -> int:
-    """The frame of greatest arm extension: shoulder joint to index base distance."""
+    """The frame of greatest arm extension: the middle of the longest run of frames in which the
+    index base is at least 90% of its greatest distance from where it starts.
+
+    A relaxed arm hangs as straight as a pointing one, so the shoulder-to-index distance cannot
+    tell rest from apex; and the single farthest frame is often a transit overshoot, so the
+    middle of the extended run (the hold) is taken instead."""
     s = _SIDE[arm]
-    reach = np.linalg.norm(x[:, s + _INDEX] - x[:, s + _ARM], axis=-1)
-    return int(np.argmax(reach))
+    reach = np.linalg.norm(x[:, s + _INDEX] - x[0, s + _INDEX], axis=-1)
+    extended = reach >= APEX_BAND * reach.max()
+    best, best_len, start = 0, 0, None
+    for t, on in enumerate([*extended.tolist(), False]):
+        if on and start is None:
+            start = t
+        elif not on and start is not None:
+            if t - start > best_len:
+                best, best_len = (start + t - 1) // 2, t - start
+            start = None
+    return best
 
 
 def pointing_error_deg(x: np.ndarray, target: np.ndarray, arm: Literal["left", "right"]) -> float:

@@ -126,8 +126,8 @@ DESCRIPTION_JOINTS = [
 ]
 
 # Default per-component ranges [lo, hi] (radians) of each action joint's log-map delta from its
-# neutral rotation, for use before a dataset has measured its own. Every box corner stays
-# below pi in norm so the log map is one-to-one over the box (see codec docs).
+# neutral rotation, for use before a dataset has measured its own (the codec docs say why each
+# stays inside (-pi, pi)).
 DEFAULT_RANGES = {
     "Spine": [[-0.5, 0.5]] * 3,
     "Spine1": [[-0.5, 0.5]] * 3,

@@ -1,0 +1,129 @@
+"""A contact sheet of key poses: stick figures (front and side views) at the start, apex and
+end of each of a dataset's clips.
+
+Run: python -m rlanimate.contact_sheet data/NAME [--out FILE.png] [--limit N]
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import torch  # noqa: E402
+
+from . import metrics  # noqa: E402
+from .clips import Clip, load_dataset  # noqa: E402
+from .description import description, joint_positions  # noqa: E402
+from .fk import fk  # noqa: E402
+from .rig import Rig, load_rig  # noqa: E402
+
+DRAWN = (
+    "Spine",
+    "Neck",
+    "Head",
+    "Shoulder",
+    "Arm",
+    "ForeArm",
+    "Hand",
+    "HandIndex",
+    "UpLeg",
+    "Leg",
+    "Foot",
+    "Toe",
+)
+
+
+def apex(clip: Clip, rig: Rig, positions: torch.Tensor) -> int:
+    side = "Left" if clip.label["arm"] == "left" else "Right"
+    hand = positions[:, rig.index(f"{side}Hand")]
+    if clip.type == "wave":
+        return int(hand[:, 1].argmax())
+    return metrics.apex_frame(
+        joint_positions(description(fk(clip.rotations, rig.offsets, rig.parents), rig)).numpy(),
+        clip.label["arm"],
+    )
+
+
+def draw(ax, rig: Rig, pos: torch.Tensor, view: str, target=None) -> None:
+    axis = 0 if view == "front" else 2
+    for j, p in enumerate(rig.parents):
+        if p < 0 or not any(k in rig.joints[j] for k in DRAWN):
+            continue
+        colour = "tab:blue" if "Left" in rig.joints[j] else "tab:red" if "Right" in rig.joints[j] else "0.3"
+        ax.plot(
+            [
+                -pos[p, axis] if view == "front" else pos[p, axis],
+                -pos[j, axis] if view == "front" else pos[j, axis],
+            ],
+            [pos[p, 1], pos[j, 1]],
+            color=colour,
+            lw=1.2,
+        )
+    if target is not None:
+        t = torch.tensor(target)
+        x = -t[axis] if view == "front" else t[axis]
+        ax.plot([float(x)], [float(t[1])], marker="*", color="tab:green", ms=8)
+    ax.set_xlim(-1.2, 1.2)
+    ax.set_ylim(-1.0, 1.3)
+    ax.set_aspect("equal")
+    ax.axis("off")
+
+
+def contact_sheet(root: Path, out: Path, limit: int = 12) -> Path:
+    rig = load_rig()
+    data = load_dataset(root, rig)
+    clips = (
+        (data.train[: limit // 2] + data.train[50 : 50 + limit // 2])
+        if len(data.train) > 50
+        else data.train[:limit]
+    )
+    fig, axes = plt.subplots(len(clips), 4, figsize=(8, 2.2 * len(clips)))
+    for row, clip in zip(axes, clips, strict=True):
+        pos = fk(clip.rotations, rig.offsets, rig.parents).positions
+        k = apex(clip, rig, pos)
+        target = clip.label.get("target")
+        for ax, (frame, view, title) in zip(
+            row,
+            (
+                (0, "front", "start"),
+                (k, "front", "apex"),
+                (k, "side", "apex, side"),
+                (clip.frames - 1, "front", "end"),
+            ),
+            strict=True,
+        ):
+            draw(ax, rig, pos[frame], view, target)
+            ax.set_title(f"{clip.name} {title}" if title == "start" else title, fontsize=7)
+        label = (
+            f"target {[round(v, 2) for v in target]}"
+            if target
+            else f"exaggeration {clip.label['exaggeration']:.2f}"
+        )
+        row[0].text(0, -1.1, label, fontsize=6, ha="center")
+    fig.suptitle(
+        f"{root.name}: key poses (front view as the viewer sees the character; blue = left)", fontsize=8
+    )
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(".tmp.png")
+    fig.savefig(tmp, dpi=90)
+    tmp.replace(out)
+    plt.close(fig)
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("dataset", type=Path)
+    parser.add_argument("--out", type=Path)
+    parser.add_argument("--limit", type=int, default=12)
+    args = parser.parse_args()
+    print(contact_sheet(args.dataset, args.out or args.dataset / "contact-sheet.png", args.limit))
+
+
+if __name__ == "__main__":
+    main()
