@@ -18,6 +18,7 @@ step "ruff format" .venv/bin/ruff format --check training tests/python
 step "tsc" npx tsc --noEmit
 step "pytest" .venv/bin/python -m pytest -c training/pyproject.toml -p no:cacheprovider \
   --junit-xml=test-results/pytest.xml tests/python
+step "vite build" npx vite build --logLevel warn
 step "vitest" npx vitest run --reporter=default --reporter=junit --outputFile.junit=test-results/vitest.xml
 
 printf '\n== counts\n'

@@ -1,2 +1,7 @@
 export * from './rig/index.ts';
 export * from './metrics/index.ts';
+export * from './agent/index.ts';
+export * from './three/index.ts';
+export * from './data/clip.ts';
+export { proceduralDataset } from './data/dataset.ts';
+export { evaluateClips, meansByType } from './eval/evaluateClips.ts';

@@ -1,19 +1,34 @@
 /** The `rlanimate` command line. */
 import { UsageError } from './errors.ts';
+import { benchCommand, benchUsage } from './benchCommand.ts';
 import { datasetCommand, datasetUsage } from './datasetCommand.ts';
+import { evalCommand, evalUsage } from './evalCommand.ts';
 import { fkCommand, fkUsage } from './fkCommand.ts';
 import { metricsCommand, metricsUsage } from './metricsCommand.ts';
 
-const commands: Record<string, (argv: string[]) => string> = {
+const commands: Record<string, (argv: string[]) => string | Promise<string>> = {
   metrics: metricsCommand,
   fk: fkCommand,
   dataset: datasetCommand,
+  eval: evalCommand,
+  bench: benchCommand,
 };
 
-const usage = ['usage:', `  ${metricsUsage}`, `  ${fkUsage}`, `  ${datasetUsage}`].join('\n');
+const usage = [
+  'usage:',
+  `  ${metricsUsage}`,
+  `  ${fkUsage}`,
+  `  ${datasetUsage}`,
+  `  ${evalUsage}`,
+  `  ${benchUsage}`,
+].join('\n');
 
 /** Runs one command; returns the exit code. */
-export function run(argv: string[], out = process.stdout, err = process.stderr): number {
+export async function run(
+  argv: string[],
+  out = process.stdout,
+  err = process.stderr,
+): Promise<number> {
   const [name, ...rest] = argv;
   if (name === undefined || name === '--help' || name === '-h') {
     out.write(usage + '\n');
@@ -25,7 +40,7 @@ export function run(argv: string[], out = process.stdout, err = process.stderr):
     return 2;
   }
   try {
-    out.write(command(rest) + '\n');
+    out.write((await command(rest)) + '\n');
     return 0;
   } catch (e) {
     // parseArgs reports unknown or malformed options with ERR_PARSE_ARGS_* codes.

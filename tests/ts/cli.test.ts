@@ -100,3 +100,53 @@ describe('rlanimate fk', () => {
     expect(cli('fk', '--bogus').status).toBe(2);
   });
 });
+
+describe('rlanimate dataset, eval and bench', () => {
+  const data = join(dir, 'ds');
+  const tiny = join(repoRoot, 'tests/fixtures/agent-tiny');
+  it('dataset writes the protocol and refuses to overwrite without --force', () => {
+    const r = cli('dataset', '--source', 'procedural', '--out', data, '--seed', '3');
+    expect(r.status).toBe(0);
+    expect(JSON.parse(r.stdout).counts['test.point.left']).toBe(3);
+    const again = cli('dataset', '--source', 'procedural', '--out', data);
+    expect(again.status).toBe(2);
+    expect(again.stderr).toMatch(/already exists; pass --force/);
+    expect(cli('dataset', '--source', 'elsewhere', '--out', data).stderr).toMatch(
+      /only 'procedural'/,
+    );
+  });
+  it('eval scores every clip, gives means per behaviour, and names the clips it cannot evaluate', () => {
+    const bad = file('bad-clip.json', { format: 'rlanimate-clip', version: 1 });
+    const r = cli('eval', '--models', tiny, '--clips', data, '--clips', bad, '--json');
+    expect(r.status).toBe(0);
+    const out = JSON.parse(r.stdout);
+    expect(out.clips).toHaveLength(10);
+    expect(Object.keys(out.means).sort()).toEqual(['both', 'point', 'wave']);
+    expect(
+      out.clips.every((c: any) => Number.isFinite(c.score) && Number.isFinite(c.smoothness)),
+    ).toBe(true);
+    expect(out.skipped).toHaveLength(1);
+    expect(out.skipped[0].file).toBe(bad);
+  });
+  it('eval with a model folder that is not one exits 2', () => {
+    const r = cli('eval', '--models', dir, '--clips', data);
+    expect(r.status).toBe(2);
+    expect(r.stderr).toMatch(/agent.json/);
+  });
+  it('bench prints medians and p99s for 1, 8 and 64 agents, the binding and the mixer baseline', () => {
+    const r = cli('bench', '--models', tiny, '--runs', '10', '--json');
+    expect(r.status).toBe(0);
+    const out = JSON.parse(r.stdout);
+    expect(Object.keys(out.agentStep)).toEqual(['1', '8', '64']);
+    for (const t of [
+      ...Object.values(out.agentStep),
+      out.binding,
+      out.mixerFrame,
+      out.learnedFrame,
+    ] as any[]) {
+      expect(t.median).toBeGreaterThan(0);
+      expect(t.p99).toBeGreaterThanOrEqual(t.median);
+    }
+    expect(out.machine).toMatch(/x\d+/);
+  }, 60_000);
+});

@@ -1,0 +1,3 @@
+export * from './manifest.ts';
+export * from './sessions.ts';
+export * from './pool.ts';

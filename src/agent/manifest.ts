@@ -1,0 +1,128 @@
+/**
+ * agent.json, the manifest beside the three ONNX files (DESIGN.md section 4): checked against
+ * the rig this library runs on and against the models' own input and output names and shapes.
+ */
+import type { Rig } from '../rig/rig.ts';
+
+export interface TensorSpec {
+  name: string;
+  shape: (string | number)[];
+}
+
+export interface ModelEntry {
+  file: string;
+  sha256: string;
+  opset: number;
+  inputs: TensorSpec[];
+  outputs: TensorSpec[];
+}
+
+export type ModelName = 'portrayal' | 'behaviour' | 'animation';
+export const MODEL_NAMES: ModelName[] = ['portrayal', 'behaviour', 'animation'];
+
+export interface AgentManifest {
+  format: 'rlanimate-agent';
+  formatVersion: number;
+  rigSha256: string;
+  fps: number;
+  variant: string;
+  mode: string;
+  posteriorInput: 'portrayal' | 'previous-real-description';
+  sizes: {
+    objective: number;
+    description: number;
+    action: number;
+    h: number;
+    g: number;
+    z: number;
+  };
+  codec: { joints: string[]; neutral: number[][]; ranges: number[][] };
+  models: Record<ModelName, ModelEntry>;
+  training: { meanFrames?: { point?: number; wave?: number }; [key: string]: unknown };
+  evaluation: Record<string, unknown>;
+}
+
+export class ManifestError extends Error {
+  override name = 'ManifestError';
+}
+
+const EXPECTED: Record<ModelName, { inputs: string[]; outputs: string[] }> = {
+  portrayal: { inputs: ['objective'], outputs: ['description'] },
+  behaviour: {
+    inputs: ['objective', 'description', 'action_prev', 'h_prev', 'g_prev', 'z_prev', 'noise'],
+    outputs: ['h', 'g', 'z'],
+  },
+  animation: { inputs: ['h', 'g', 'z'], outputs: ['alpha', 'beta'] },
+};
+
+/** Validates a parsed agent.json for this rig; throws ManifestError naming the problem. */
+export function checkManifest(value: unknown, rig: Rig): AgentManifest {
+  const m = value as Partial<AgentManifest>;
+  if (!m || typeof m !== 'object' || m.format !== 'rlanimate-agent')
+    throw new ManifestError('agent.json: not an rlanimate agent manifest');
+  if (m.formatVersion !== 1)
+    throw new ManifestError(
+      `agent.json: format version ${m.formatVersion} is not supported (expected 1)`,
+    );
+  if (m.rigSha256 !== rig.sha256)
+    throw new ManifestError(
+      `agent.json: trained for rig ${String(m.rigSha256).slice(0, 12)}, but this library's rig is ${rig.sha256.slice(0, 12)}`,
+    );
+  const s = m.sizes;
+  if (!s || s.objective !== 6 || s.description !== 42 || s.action !== 45)
+    throw new ManifestError('agent.json: sizes must be objective 6, description 42, action 45');
+  for (const k of ['h', 'g', 'z'] as const)
+    if (!Number.isInteger(s[k]) || s[k] < 1)
+      throw new ManifestError(`agent.json: size ${k} must be a positive integer`);
+  if (m.posteriorInput !== 'portrayal' && m.posteriorInput !== 'previous-real-description')
+    throw new ManifestError(
+      `agent.json: unknown posteriorInput ${JSON.stringify(m.posteriorInput)}`,
+    );
+  const c = m.codec;
+  if (!c || c.joints?.length !== 15 || c.neutral?.length !== 15 || c.ranges?.length !== 45)
+    throw new ManifestError(
+      'agent.json: the codec must list 15 joints, 15 neutral rotations and 45 ranges',
+    );
+  c.joints.forEach((name) => {
+    if (!rig.joints.includes(name))
+      throw new ManifestError(`agent.json: codec joint '${name}' is not in the rig`);
+  });
+  for (const name of MODEL_NAMES) {
+    const e = m.models?.[name];
+    if (!e || typeof e.file !== 'string')
+      throw new ManifestError(`agent.json: no entry for ${name}.onnx`);
+    const want = EXPECTED[name];
+    const names = (xs: TensorSpec[] | undefined) => (xs ?? []).map((x) => x.name).join(',');
+    if (names(e.inputs) !== want.inputs.join(','))
+      throw new ManifestError(
+        `agent.json: ${name} inputs are [${names(e.inputs)}], expected [${want.inputs.join(',')}]`,
+      );
+    if (names(e.outputs) !== want.outputs.join(','))
+      throw new ManifestError(
+        `agent.json: ${name} outputs are [${names(e.outputs)}], expected [${want.outputs.join(',')}]`,
+      );
+  }
+  const declared = tensorSizes(m as AgentManifest);
+  for (const [key, size] of [
+    ['behaviour.h_prev', s.h],
+    ['behaviour.g_prev', s.g],
+    ['behaviour.z_prev', s.z],
+    ['behaviour.action_prev', 45],
+    ['portrayal.description', 42],
+  ] as const) {
+    if (declared[key] !== size)
+      throw new ManifestError(
+        `agent.json: ${key} has ${declared[key]} features but sizes say ${size}`,
+      );
+  }
+  return m as AgentManifest;
+}
+
+/** The feature size the manifest gives each tensor name. */
+export function tensorSizes(m: AgentManifest): Record<string, number> {
+  const out: Record<string, number> = {};
+  for (const name of MODEL_NAMES)
+    for (const t of [...m.models[name].inputs, ...m.models[name].outputs])
+      out[`${name}.${t.name}`] = Number(t.shape[1]);
+  return out;
+}

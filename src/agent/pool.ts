@@ -1,0 +1,298 @@
+/**
+ * Steps N agents together, one onnxruntime call per model per frame: the recurrent state
+ * (h, g, z and the previous action) of every agent lives in shared batch buffers.
+ *
+ * Each frame t of a gesture of N frames: o_t = [type, arm, a1, a2, a3, t/N];
+ * d_t = portrayal(o_t); (h, g, z)_t = behaviour(o_t, d_t, a_{t-1}, (h, g, z)_{t-1}, noise);
+ * (alpha, beta) = animation(h, g, z); a_t = alpha / (alpha + beta), or a seeded Beta draw.
+ */
+import * as ort from 'onnxruntime-web';
+import { createCodec, poseFromAction, type ActionCodec } from '../rig/codec.ts';
+import { describeLocalPose } from '../rig/description.ts';
+import { createPoseBuffers } from '../rig/fk.ts';
+import { gestureHead, pointDirection, type Arm, type Gesture } from '../rig/objective.ts';
+import type { Rig } from '../rig/rig.ts';
+import { encodeAction } from '../rig/codec.ts';
+import { loadModels, type AgentModels, type ModelReader } from './sessions.ts';
+import { Sampler } from './sampling.ts';
+
+export interface PointOptions {
+  target: ArrayLike<number>;
+  /** Defaults to the side the target is on (the character's left is +X). */
+  arm?: Arm;
+  frames?: number;
+}
+
+export interface WaveOptions {
+  arm: Arm;
+  exaggeration: number;
+  frames?: number;
+}
+
+export interface GestureEnd {
+  gesture: Gesture;
+  frames: number;
+  interrupted: boolean;
+}
+
+export interface PoolOptions {
+  /** Number of agents stepped together. */
+  size?: number;
+  /** Draw z noise and Beta samples from this seed; without it the agent is deterministic (means). */
+  sampleSeed?: number;
+}
+
+interface Active {
+  gesture: Gesture;
+  head: Float64Array;
+  t: number;
+  frames: number;
+}
+
+/** One agent of a pool: its current gesture, its pose, and its events. */
+export class GestureAgent {
+  /** Local rotations [J * 4] of the canonical rig: the pose after the latest step. */
+  readonly pose: Float64Array;
+  /** The real description d' [42] of that pose. */
+  readonly description = new Float64Array(42);
+  active: Active | null = null;
+  private queue: Active[] = [];
+  private listeners: ((e: GestureEnd) => void)[] = [];
+
+  constructor(
+    private readonly pool: AgentPool,
+    readonly index: number,
+  ) {
+    this.pose = Float64Array.from(pool.rig.neutral);
+    describeLocalPose(pool.rig, this.pose, this.description);
+  }
+
+  /** Points at a target (root frame, metres). Interrupts the current gesture unless queued. */
+  point(options: PointOptions, queue = false): Gesture {
+    const t = options.target;
+    if (!t || t.length !== 3 || !Array.from(t).every(Number.isFinite))
+      throw new Error(
+        `point: target must be three finite numbers, not ${JSON.stringify(Array.from(t ?? []))}`,
+      );
+    const rig = this.pool.rig;
+    const arm = options.arm ?? (t[0] >= 0 ? 'left' : 'right');
+    const dir = pointDirection(rig, t, arm);
+    if (dir[2] < -0.35)
+      throw new Error(
+        'point: the target is behind the character; turn the character to face it first',
+      );
+    return this.start(
+      { type: 'point', target: Array.from(t), arm },
+      options.frames ?? this.pool.defaultFrames.point,
+      queue,
+    );
+  }
+
+  wave(options: WaveOptions, queue = false): Gesture {
+    return this.start(
+      { type: 'wave', arm: options.arm, exaggeration: options.exaggeration },
+      options.frames ?? this.pool.defaultFrames.wave,
+      queue,
+    );
+  }
+
+  /** Called with each gesture that ends or is interrupted. Returns a function that unsubscribes. */
+  onEnd(listener: (e: GestureEnd) => void): () => void {
+    this.listeners.push(listener);
+    return () => (this.listeners = this.listeners.filter((l) => l !== listener));
+  }
+
+  /** Stops the current gesture and clears the queue; the pose stays where it is. */
+  stop(): void {
+    if (this.active) this.emit(this.active, true);
+    this.active = null;
+    this.queue = [];
+  }
+
+  get busy(): boolean {
+    return this.active !== null;
+  }
+
+  private start(gesture: Gesture, frames: number, queue: boolean): Gesture {
+    if (!Number.isInteger(frames) || frames < 2 || frames > 3000)
+      throw new Error(`frames must be an integer from 2 to 3000, not ${frames}`);
+    const next: Active = { gesture, head: gestureHead(this.pool.rig, gesture), t: 0, frames };
+    if (queue && this.active) {
+      this.queue.push(next);
+      return gesture;
+    }
+    if (this.active) {
+      // Interruption: keep the recurrent state, so the new gesture continues from this pose.
+      this.emit(this.active, true);
+    } else {
+      this.pool.resetState(this.index);
+    }
+    this.active = next;
+    return gesture;
+  }
+
+  /** @internal advances the gesture clock after a step; returns whether the agent moved. */
+  advance(): void {
+    const a = this.active;
+    if (!a) return;
+    if (a.t >= a.frames) {
+      this.emit(a, false);
+      this.active = this.queue.shift() ?? null;
+    }
+  }
+
+  private emit(a: Active, interrupted: boolean): void {
+    const e = { gesture: a.gesture, frames: a.t, interrupted };
+    for (const l of this.listeners) l(e);
+  }
+}
+
+export class AgentPool {
+  readonly agents: GestureAgent[];
+  readonly codec: ActionCodec;
+  readonly defaultFrames: { point: number; wave: number };
+  private readonly n: number;
+  private readonly sizes: { h: number; g: number; z: number };
+  private readonly buf: Record<
+    'objective' | 'description' | 'action_prev' | 'h_prev' | 'g_prev' | 'z_prev' | 'noise',
+    Float32Array
+  >;
+  private readonly feeds: Record<string, ort.Tensor>;
+  private readonly neutralAction: Float32Array;
+  private readonly neutralDescription: Float32Array;
+  private readonly action = new Float64Array(45);
+  private readonly scratch;
+  private readonly sampler: Sampler | null;
+
+  private constructor(
+    readonly rig: Rig,
+    readonly models: AgentModels,
+    options: PoolOptions,
+  ) {
+    const m = models.manifest;
+    this.n = options.size ?? 1;
+    if (!Number.isInteger(this.n) || this.n < 1)
+      throw new Error(`pool size must be a positive integer, not ${options.size}`);
+    this.sizes = { h: m.sizes.h, g: m.sizes.g, z: m.sizes.z };
+    this.codec = createCodec(
+      Int32Array.from(m.codec.joints, (j) => rig.index(j)),
+      m.codec.neutral.flat(),
+      m.codec.ranges.flat(),
+    );
+    const f = (k: number) => new Float32Array(this.n * k);
+    this.buf = {
+      objective: f(6),
+      description: f(42),
+      action_prev: f(45),
+      h_prev: f(this.sizes.h),
+      g_prev: f(this.sizes.g),
+      z_prev: f(this.sizes.z),
+      noise: f(this.sizes.z),
+    };
+    this.feeds = Object.fromEntries(
+      Object.entries(this.buf).map(([k, v]) => [
+        k,
+        new ort.Tensor('float32', v, [this.n, v.length / this.n]),
+      ]),
+    );
+    const neutralAction = encodeAction(this.codec, this.codec.neutral);
+    this.neutralAction = Float32Array.from(neutralAction);
+    this.neutralDescription = Float32Array.from(describeLocalPose(rig, rig.neutral));
+    this.scratch = createPoseBuffers(rig.joints.length);
+    this.sampler = options.sampleSeed === undefined ? null : new Sampler(options.sampleSeed);
+    const mean = m.training.meanFrames ?? {};
+    this.defaultFrames = {
+      point: Math.round(mean.point ?? 75),
+      wave: Math.round(mean.wave ?? 100),
+    };
+    this.agents = Array.from({ length: this.n }, (_, i) => new GestureAgent(this, i));
+    for (let i = 0; i < this.n; i++) this.resetState(i);
+  }
+
+  static async load(read: ModelReader, rig: Rig, options: PoolOptions = {}): Promise<AgentPool> {
+    return new AgentPool(rig, await loadModels(read, rig), options);
+  }
+
+  get manifest() {
+    return this.models.manifest;
+  }
+
+  /** @internal the recurrent state of agent i back to the start of a gesture from rest. */
+  resetState(i: number): void {
+    const { h, g, z } = this.sizes;
+    this.buf.h_prev.fill(0, i * h, (i + 1) * h);
+    this.buf.g_prev.fill(0, i * g, (i + 1) * g);
+    this.buf.z_prev.fill(0, i * z, (i + 1) * z);
+    this.buf.action_prev.set(this.neutralAction, i * 45);
+    this.buf.description.set(this.neutralDescription, i * 42);
+  }
+
+  /** Advances every busy agent by one frame. Resolves once poses and events are updated. */
+  async step(): Promise<void> {
+    const busy = this.agents.filter((a) => a.active);
+    if (busy.length === 0) return;
+    const objective = this.buf.objective;
+    for (const agent of busy) {
+      const a = agent.active!;
+      a.t += 1;
+      for (let k = 0; k < 5; k++) objective[agent.index * 6 + k] = a.head[k];
+      objective[agent.index * 6 + 5] = a.t / a.frames;
+    }
+    if (this.sampler)
+      for (let i = 0; i < this.buf.noise.length; i++) this.buf.noise[i] = this.sampler.normal();
+    await this.runModels(busy);
+    for (const agent of busy) agent.advance();
+  }
+
+  /**
+   * The low-level step: runs the models on the given objectives [N * 6] (and noise [N * Z]; zero
+   * when omitted) for every agent of the pool, advancing their recurrent state and poses.
+   * Returns the actions [N * 45]. For replaying recorded objectives and for tests.
+   */
+  async stepObjectives(
+    objectives: ArrayLike<number>,
+    noise?: ArrayLike<number>,
+  ): Promise<Float32Array> {
+    if (objectives.length !== this.n * 6)
+      throw new Error(
+        `stepObjectives: expected ${this.n * 6} objective numbers, got ${objectives.length}`,
+      );
+    this.buf.objective.set(objectives);
+    if (noise) this.buf.noise.set(noise);
+    else this.buf.noise.fill(0);
+    await this.runModels(this.agents);
+    return this.buf.action_prev;
+  }
+
+  private async runModels(agents: GestureAgent[]): Promise<void> {
+    const s = this.models.sessions;
+    if (this.manifest.posteriorInput === 'portrayal') {
+      const out = await s.portrayal.run({ objective: this.feeds.objective });
+      this.buf.description.set(out.description.data as Float32Array);
+      out.description.dispose();
+    }
+    const b = await s.behaviour.run(this.feeds);
+    const beta = await s.animation.run({ h: b.h, g: b.g, z: b.z });
+    const alpha = beta.alpha.data as Float32Array,
+      betaP = beta.beta.data as Float32Array;
+    const { h, g, z } = this.sizes;
+    for (const agent of agents) {
+      const i = agent.index;
+      this.buf.h_prev.set((b.h.data as Float32Array).subarray(i * h, (i + 1) * h), i * h);
+      this.buf.g_prev.set((b.g.data as Float32Array).subarray(i * g, (i + 1) * g), i * g);
+      this.buf.z_prev.set((b.z.data as Float32Array).subarray(i * z, (i + 1) * z), i * z);
+      for (let k = 0; k < 45; k++) {
+        const al = alpha[i * 45 + k],
+          be = betaP[i * 45 + k];
+        const v = this.sampler ? this.sampler.beta(al, be) : al / (al + be);
+        this.action[k] = v;
+        this.buf.action_prev[i * 45 + k] = v;
+      }
+      poseFromAction(this.rig, this.codec, this.action, agent.pose);
+      describeLocalPose(this.rig, agent.pose, agent.description, this.scratch);
+      if (this.manifest.posteriorInput === 'previous-real-description')
+        this.buf.description.set(agent.description, i * 42);
+    }
+    for (const t of [b.h, b.g, b.z, beta.alpha, beta.beta]) t.dispose();
+  }
+}

@@ -1,0 +1,110 @@
+/**
+ * `rlanimate bench`: agent step latency for 1, 8 and 64 agents through onnxruntime-web in Node;
+ * the bound character's update; and, as the baseline, a three.js AnimationMixer playing a canned
+ * clip on the same character. Every figure is a median (and p99) over repeated runs.
+ */
+import { cpus } from 'node:os';
+import { AnimationClip, AnimationMixer, QuaternionKeyframeTrack } from 'three';
+import { AgentPool } from '../agent/pool.ts';
+import type { ModelReader } from '../agent/sessions.ts';
+import { clipPoses } from '../data/clip.ts';
+import { proceduralWave } from '../data/procedural/generate.ts';
+import type { Rig } from '../rig/rig.ts';
+import { MixamoBinding } from '../three/MixamoBinding.ts';
+import { createMannequin } from '../three/mannequin.ts';
+import { timeAsync, timeSync, type Timing } from './timing.ts';
+
+export interface BenchResult {
+  machine: string;
+  node: string;
+  agentStep: Record<string, Timing & { perAgentMedian: number }>;
+  binding: Timing;
+  learnedFrame: Timing;
+  mixerFrame: Timing;
+  ratioLearnedToMixer: number;
+}
+
+export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise<BenchResult> {
+  const agentStep: BenchResult['agentStep'] = {};
+  for (const n of [1, 8, 64]) {
+    const pool = await AgentPool.load(read, rig, { size: n });
+    const restart = () =>
+      pool.agents.forEach(
+        (a) => a.busy || a.wave({ arm: 'right', exaggeration: 0.5, frames: 3000 }),
+      );
+    restart();
+    const t = await timeAsync(runs, 30, async () => {
+      restart();
+      await pool.step();
+    });
+    agentStep[String(n)] = { ...t, perAgentMedian: t.median / n };
+  }
+
+  // The same character for both: the default mannequin.
+  const character = createMannequin(rig);
+  const binding = new MixamoBinding(rig, character);
+  const poses = clipPoses(rig, proceduralWave(rig, 1, 0, 'right', 0.6));
+  let f = 0;
+  const bindingTime = timeSync(runs * 5, 50, () => {
+    binding.update(poses[f++ % poses.length]);
+    character.updateMatrixWorld(true);
+  });
+
+  const pool = await AgentPool.load(read, rig, { size: 1 });
+  const learnedFrame = await timeAsync(runs, 30, async () => {
+    const a = pool.agents[0];
+    if (!a.busy) a.wave({ arm: 'right', exaggeration: 0.6, frames: 3000 });
+    await pool.step();
+    binding.update(a.pose);
+    character.updateMatrixWorld(true);
+  });
+
+  // Bake the canned clip onto the mannequin's bones, then play it with an AnimationMixer.
+  const bones = binding.joints.map((j) => j.bone);
+  const times = poses.map((_, i) => i / rig.fps);
+  const values = bones.map(() => [] as number[]);
+  for (const pose of poses) {
+    binding.update(pose);
+    bones.forEach((b, k) =>
+      values[k].push(b.quaternion.x, b.quaternion.y, b.quaternion.z, b.quaternion.w),
+    );
+  }
+  const clip = new AnimationClip(
+    'canned wave',
+    times[times.length - 1],
+    bones.map((b, k) => new QuaternionKeyframeTrack(`${b.name}.quaternion`, times, values[k])),
+  );
+  const mixer = new AnimationMixer(character);
+  mixer.clipAction(clip).play();
+  const mixerFrame = timeSync(runs * 5, 50, () => {
+    mixer.update(1 / rig.fps);
+    character.updateMatrixWorld(true);
+  });
+
+  const cpu = cpus();
+  return {
+    machine: `${cpu[0]?.model ?? 'unknown CPU'} x${cpu.length}`,
+    node: process.version,
+    agentStep,
+    binding: bindingTime,
+    learnedFrame,
+    mixerFrame,
+    ratioLearnedToMixer: learnedFrame.median / mixerFrame.median,
+  };
+}
+
+export function formatBench(r: BenchResult): string {
+  const ms = (t: Timing) =>
+    `${t.median.toFixed(3)} ms median, ${t.p99.toFixed(3)} ms p99 (${t.runs} runs)`;
+  return [
+    `machine: ${r.machine}, node ${r.node}`,
+    ...Object.entries(r.agentStep).map(
+      ([n, t]) =>
+        `agent step, ${n.padStart(2)} agents: ${ms(t)}; ${t.perAgentMedian.toFixed(3)} ms per agent`,
+    ),
+    `binding update (mannequin): ${ms(r.binding)}`,
+    `learned frame (1 agent step + binding): ${ms(r.learnedFrame)}`,
+    `AnimationMixer frame (canned clip, same character): ${ms(r.mixerFrame)}`,
+    `learned / mixer: ${r.ratioLearnedToMixer.toFixed(1)}x`,
+  ].join('\n');
+}

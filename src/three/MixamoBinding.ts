@@ -1,0 +1,130 @@
+/**
+ * Drives any Mixamo-rigged skeleton from the canonical (normalised) pose, the technique of
+ * three-vrm's VRMHumanoidRig: each real bone's world rotation is the canonical joint's global
+ * rotation times a constant rest correction, which also aligns the canonical bone direction with
+ * the real one, so characters whose rest pose is not an exact T-pose still point where the
+ * canonical rig points. Bones are found by name, whatever their prefix. Nothing allocates per
+ * frame.
+ */
+import { Bone, Object3D, Quaternion, Vector3 } from 'three';
+import { mul, type Vec } from '../rig/quat.ts';
+import type { Rig } from '../rig/rig.ts';
+import { canonicalBoneName } from './boneNames.ts';
+
+const _q = new Quaternion();
+
+export interface BoundJoint {
+  joint: number;
+  bone: Bone;
+  /** Index (into `joints`) of the nearest bound ancestor, -1 for the root. */
+  parent: number;
+  /** World rotation = canonical global rotation * correction. */
+  correction: Quaternion;
+  /** For the root: the rest world rotation of the bone's parent (model space). */
+  parentRest: Quaternion;
+}
+
+export class MixamoBinding {
+  readonly joints: BoundJoint[] = [];
+  readonly missing: string[] = [];
+  private readonly global: Float64Array;
+  private readonly world: Quaternion[];
+
+  /** Binds `root` (a loaded character or the default mannequin) in its current, rest pose. */
+  constructor(
+    readonly rig: Rig,
+    readonly root: Object3D,
+  ) {
+    const bones = new Map<string, Bone>();
+    root.traverse((o) => {
+      if ((o as Bone).isBone) {
+        const name = canonicalBoneName(o.name);
+        if (!bones.has(name)) bones.set(name, o as Bone);
+      }
+    });
+    for (const required of [
+      'Hips',
+      'Spine',
+      'LeftArm',
+      'LeftForeArm',
+      'LeftHand',
+      'RightArm',
+      'RightForeArm',
+      'RightHand',
+    ]) {
+      if (!bones.has(required))
+        throw new Error(
+          `not a Mixamo character: no bone named ${required} (with any mixamorig prefix)`,
+        );
+    }
+    root.updateWorldMatrix(true, true);
+    const rootInv = new Quaternion();
+    root.getWorldQuaternion(rootInv).invert();
+    const slot = new Map<number, number>();
+    rig.joints.forEach((name, j) => {
+      const bone = bones.get(name);
+      if (!bone) {
+        this.missing.push(name);
+        return;
+      }
+      let p = rig.parents[j];
+      while (p >= 0 && !slot.has(p)) p = rig.parents[p];
+      const restWorld = bone.getWorldQuaternion(new Quaternion()).premultiply(rootInv);
+      const correction = restWorld.clone();
+      // Align the canonical bone direction with the real one at rest.
+      const child = rig.parents.findIndex(
+        (q, k) => q === j && bones.has(rig.joints[k]) && !rig.joints[k].includes('Thumb'),
+      );
+      if (child >= 0) {
+        const canonical = new Vector3().fromArray(rig.offsets, child * 3).normalize();
+        const a = bones.get(rig.joints[child])!.getWorldPosition(new Vector3());
+        const b = bone.getWorldPosition(new Vector3());
+        const real = a.sub(b).applyQuaternion(rootInv);
+        if (real.lengthSq() > 1e-12) {
+          const align = new Quaternion().setFromUnitVectors(canonical, real.normalize());
+          correction.premultiply(align.invert());
+        }
+      }
+      const parentRest = new Quaternion();
+      if (bone.parent) bone.parent.getWorldQuaternion(parentRest).premultiply(rootInv);
+      slot.set(j, this.joints.length);
+      this.joints.push({
+        joint: j,
+        bone,
+        parent: p >= 0 ? slot.get(p)! : -1,
+        correction,
+        parentRest,
+      });
+    });
+    this.global = new Float64Array(rig.joints.length * 4);
+    this.world = this.joints.map(() => new Quaternion());
+  }
+
+  /** Poses the character from canonical local rotations [J * 4] ([w, x, y, z]). */
+  update(local: Vec): void {
+    const rig = this.rig;
+    const g = this.global;
+    // Canonical global rotations (rotations only: the root stays where the character stands).
+    for (let j = 0; j < rig.parents.length; j++) {
+      const p = rig.parents[j];
+      if (p < 0) for (let c = 0; c < 4; c++) g[j * 4 + c] = local[j * 4 + c];
+      else mul(g, j * 4, g, p * 4, local, j * 4);
+    }
+    for (let k = 0; k < this.joints.length; k++) {
+      const b = this.joints[k];
+      const o = b.joint * 4;
+      const w = this.world[k].set(g[o + 1], g[o + 2], g[o + 3], g[o]).multiply(b.correction);
+      // local = parentWorld^-1 * world
+      if (b.parent < 0) _q.copy(b.parentRest).invert();
+      else _q.copy(this.world[b.parent]).invert();
+      b.bone.quaternion.copy(_q.multiply(w));
+    }
+  }
+
+  /** World position of a bound joint after the scene's matrices are updated. */
+  worldPosition(name: string, out: Vector3): Vector3 {
+    const b = this.joints.find((j) => this.rig.joints[j.joint] === name);
+    if (!b) throw new Error(`the character has no ${name} bone`);
+    return b.bone.getWorldPosition(out);
+  }
+}

@@ -1,0 +1,3 @@
+export * from './boneNames.ts';
+export * from './MixamoBinding.ts';
+export * from './mannequin.ts';

@@ -1,0 +1,143 @@
+/** The runtime against the tiny ONNX fixture: parity with torch, the episode API, bad manifests. */
+import { cpSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { AgentPool } from '../../src/agent/index.ts';
+import { directoryReader } from '../../src/agent/nodeReader.ts';
+import { canonicalRig as rig } from '../../src/rig/index.ts';
+import { loadFixture, repoRoot } from './helpers.ts';
+
+const dir = join(repoRoot, 'tests/fixtures/agent-tiny');
+const load = async (d = dir, options = {}) => AgentPool.load(directoryReader(d), rig, options);
+
+describe('AgentPool on the tiny fixture agent', () => {
+  it('reproduces torch over 100 steps within 1e-4', async () => {
+    const parity = loadFixture('agent-tiny/parity.json');
+    const pool = await load();
+    let worst = 0;
+    for (let t = 0; t < parity.steps; t++) {
+      const actions = await pool.stepObjectives(parity.objectives[t], parity.noise[t]);
+      for (let k = 0; k < 45; k++)
+        worst = Math.max(worst, Math.abs(actions[k] - parity.actions[t][k]));
+    }
+    expect(worst).toBeLessThan(1e-4);
+  });
+
+  it('steps a batch of agents and keeps each its own state', async () => {
+    const pool = await load(dir, { size: 3 });
+    pool.agents[0].point({ target: [1, 0.5, 1.5] });
+    pool.agents[2].wave({ arm: 'right', exaggeration: 0.6 });
+    const before = Float64Array.from(pool.agents[1].pose);
+    for (let i = 0; i < 5; i++) await pool.step();
+    expect(Array.from(pool.agents[1].pose)).toEqual(Array.from(before));
+    expect(pool.agents[0].active?.t).toBe(5);
+    expect(pool.agents[0].pose.every(Number.isFinite)).toBe(true);
+  });
+
+  it('ends a gesture with an event, runs queued gestures, and reports interruptions', async () => {
+    const pool = await load();
+    const agent = pool.agents[0];
+    const ends: { type: string; frames: number; interrupted: boolean }[] = [];
+    agent.onEnd((e) =>
+      ends.push({ type: e.gesture.type, frames: e.frames, interrupted: e.interrupted }),
+    );
+    agent.point({ target: [0.5, 0.4, 2], frames: 4 });
+    agent.wave({ arm: 'left', exaggeration: 0.3, frames: 3 }, true);
+    for (let i = 0; i < 7; i++) await pool.step();
+    expect(ends).toEqual([
+      { type: 'point', frames: 4, interrupted: false },
+      { type: 'wave', frames: 3, interrupted: false },
+    ]);
+    agent.point({ target: [0.5, 0.4, 2], frames: 10 });
+    await pool.step();
+    agent.point({ target: [-0.5, 0.4, 2], frames: 10 });
+    expect(ends.at(-1)).toEqual({ type: 'point', frames: 1, interrupted: true });
+    expect(agent.active?.gesture).toMatchObject({ arm: 'right' });
+  });
+
+  it('seeded sampling is repeatable and differs from the mean', async () => {
+    const run = async (options: object) => {
+      const pool = await load(dir, options);
+      pool.agents[0].wave({ arm: 'left', exaggeration: 0.5, frames: 8 });
+      for (let i = 0; i < 6; i++) await pool.step();
+      return Array.from(pool.agents[0].pose);
+    };
+    const a = await run({ sampleSeed: 3 });
+    expect(await run({ sampleSeed: 3 })).toEqual(a);
+    expect(await run({})).not.toEqual(a);
+  });
+
+  it.each([
+    [
+      'NaN target',
+      (p: AgentPool) => p.agents[0].point({ target: [Number.NaN, 0, 1] }),
+      /three finite numbers/,
+    ],
+    [
+      'target at the shoulder',
+      (p: AgentPool) => p.agents[0].point({ target: [0.2066, 0.469, 0], arm: 'left' }),
+      /at the shoulder/,
+    ],
+    [
+      'target behind the body',
+      (p: AgentPool) => p.agents[0].point({ target: [0, 0.5, -2] }),
+      /behind the character/,
+    ],
+    [
+      'bad exaggeration',
+      (p: AgentPool) => p.agents[0].wave({ arm: 'left', exaggeration: 2 }),
+      /exaggeration must be a number in \[0, 1\]/,
+    ],
+    [
+      'bad arm',
+      (p: AgentPool) => p.agents[0].wave({ arm: 'middle' as 'left', exaggeration: 0.5 }),
+      /arm must be 'left' or 'right'/,
+    ],
+    [
+      'zero frames',
+      (p: AgentPool) => p.agents[0].wave({ arm: 'left', exaggeration: 0.5, frames: 0 }),
+      /frames must be an integer/,
+    ],
+  ])('%s is refused clearly', async (_n, call, message) => {
+    const pool = await load();
+    expect(() => call(pool)).toThrow(message);
+    expect(pool.agents[0].busy).toBe(false);
+  });
+});
+
+describe('manifest checks', () => {
+  const broken = (edit: (m: any) => void, file = 'agent.json') => {
+    const d = mkdtempSync(join(tmpdir(), 'rlanimate-agent-'));
+    cpSync(dir, d, { recursive: true });
+    if (file === 'agent.json') {
+      const m = JSON.parse(readFileSync(join(d, 'agent.json'), 'utf8'));
+      edit(m);
+      writeFileSync(join(d, 'agent.json'), JSON.stringify(m));
+    } else {
+      writeFileSync(join(d, file), 'not a model');
+    }
+    return d;
+  };
+  it.each([
+    ['another rig', broken((m) => (m.rigSha256 = '00')), /trained for rig/],
+    [
+      'a renamed input',
+      broken((m) => (m.models.behaviour.inputs[0].name = 'goal')),
+      /behaviour inputs are \[goal/,
+    ],
+    [
+      'a wrong size',
+      broken((m) => (m.sizes.h = 9)),
+      /behaviour.h_prev has 8 features but sizes say 9/,
+    ],
+    [
+      'a replaced model file',
+      broken(() => {}, 'animation.onnx'),
+      /animation.onnx does not match agent.json/,
+    ],
+    ['a missing folder', join(dir, 'nope'), /cannot read/],
+  ])('%s is refused', async (_n, d, message) => {
+    await expect(load(d)).rejects.toThrow(message);
+  });
+});

@@ -1,0 +1,117 @@
+/** The three.js binding: canonical poses land on the mannequin and on real Mixamo characters. */
+import { existsSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { Object3D, Vector3 } from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { FBXLoader } from 'three/examples/jsm/loaders/FBXLoader.js';
+import { describe, expect, it } from 'vitest';
+import { pointingApex, drawPointingStyle } from '../../src/data/procedural/pointing.ts';
+import { wavePose, drawWavingStyle } from '../../src/data/procedural/waving.ts';
+import { SeededRandom } from '../../src/data/random.ts';
+import { canonicalRig as rig, fkRig } from '../../src/rig/index.ts';
+import { MixamoBinding, canonicalBoneName, createMannequin } from '../../src/three/index.ts';
+import { repoRoot } from './helpers.ts';
+
+const shared = join(repoRoot, '..', 'shared', 'mixamo', 'characters');
+const requireShared = process.env.RLANIMATE_REQUIRE_SHARED === '1';
+const haveShared = existsSync(shared);
+if (!haveShared && !requireShared)
+  console.warn(`skipping real-character binding tests: ${shared} not found`);
+
+const poses = {
+  point: pointingApex(rig, [0.9, 0.6, 1.6], drawPointingStyle(new SeededRandom(2))).pose,
+  wave: wavePose(rig, 0.7, drawWavingStyle(new SeededRandom(3))),
+};
+
+function direction(binding: MixamoBinding, from: string, to: string): Vector3 {
+  const a = binding.worldPosition(from, new Vector3());
+  return binding.worldPosition(to, new Vector3()).sub(a).normalize();
+}
+
+function canonicalDirection(pose: Float64Array, from: string, to: string): Vector3 {
+  const p = fkRig(rig, pose).positions;
+  const i = rig.index(from) * 3,
+    j = rig.index(to) * 3;
+  return new Vector3(p[j] - p[i], p[j + 1] - p[i + 1], p[j + 2] - p[i + 2]).normalize();
+}
+
+const SEGMENTS: [string, string][] = [
+  ['LeftArm', 'LeftForeArm'],
+  ['LeftForeArm', 'LeftHand'],
+  ['RightArm', 'RightForeArm'],
+  ['Spine2', 'Neck'],
+];
+
+function expectFollows(root: Object3D, pose: Float64Array, toleranceDeg: number): void {
+  const binding = new MixamoBinding(rig, root);
+  binding.update(pose);
+  root.updateMatrixWorld(true);
+  for (const [a, b] of SEGMENTS) {
+    const angle =
+      (direction(binding, a, b).angleTo(canonicalDirection(pose, a, b)) * 180) / Math.PI;
+    expect(angle, `${a} -> ${b}`).toBeLessThan(toleranceDeg);
+  }
+}
+
+describe('bone names', () => {
+  it.each([
+    ['mixamorig:LeftHand', 'LeftHand'],
+    ['mixamorig1LeftHand', 'LeftHand'],
+    ['mixamorig6:LeftHand', 'LeftHand'],
+    ['mixamorig_LeftHand', 'LeftHand'],
+    ['LeftHand', 'LeftHand'],
+    ['Armature|mixamorig:Hips', 'Hips'],
+  ])('%s -> %s', (name, want) => expect(canonicalBoneName(name)).toBe(want));
+});
+
+describe('MixamoBinding on the mannequin', () => {
+  it('reproduces canonical FK exactly', () => {
+    const m = createMannequin(rig);
+    const binding = new MixamoBinding(rig, m);
+    binding.update(poses.point);
+    m.updateMatrixWorld(true);
+    const p = fkRig(rig, poses.point).positions;
+    for (const name of ['LeftHand', 'LeftHandIndex1', 'RightHand', 'Head']) {
+      const w = binding.worldPosition(name, new Vector3());
+      const j = rig.index(name) * 3;
+      expect(w.distanceTo(new Vector3(p[j], p[j + 1] + rig.rootHeight, p[j + 2]))).toBeLessThan(
+        1e-5,
+      );
+    }
+  });
+  it('allocates no new objects per frame (the same quaternions are updated in place)', () => {
+    const m = createMannequin(rig);
+    const binding = new MixamoBinding(rig, m);
+    const q = binding.joints[3].bone.quaternion;
+    binding.update(poses.wave);
+    expect(binding.joints[3].bone.quaternion).toBe(q);
+  });
+  it('refuses a skeleton that is not Mixamo', () => {
+    expect(() => new MixamoBinding(rig, new Object3D())).toThrow(
+      /not a Mixamo character: no bone named Hips/,
+    );
+  });
+});
+
+describe.skipIf(!haveShared && !requireShared)(
+  'MixamoBinding on real characters (../shared/mixamo/characters)',
+  () => {
+    const file = (name: string) => {
+      const path = join(shared, name);
+      if (!existsSync(path)) throw new Error(`${path} is missing`);
+      const b = readFileSync(path);
+      return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength);
+    };
+    it.each(['x-bot-038bf1ee.fbx', 'y-bot-6aa32108.fbx'])(
+      '%s (FBX) follows the canonical pose',
+      (name) => {
+        const root = new FBXLoader().parse(file(name), '');
+        for (const pose of Object.values(poses)) expectFollows(root, pose, 3);
+      },
+    );
+    it('xbot-002f8d26.glb (GLB) follows the canonical pose', async () => {
+      const gltf = await new GLTFLoader().parseAsync(file('xbot-002f8d26.glb'), '');
+      for (const pose of Object.values(poses)) expectFollows(gltf.scene, pose, 3);
+    });
+  },
+);

@@ -1,0 +1,55 @@
+/**
+ * The shipped agent in public/models/, run in Node through onnxruntime-web over the procedural
+ * held-out clips: a regression test against the numbers its manifest records, and the parity
+ * vectors its export wrote.
+ */
+import { existsSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { AgentPool } from '../../src/agent/index.ts';
+import { directoryReader } from '../../src/agent/nodeReader.ts';
+import { proceduralDataset } from '../../src/data/dataset.ts';
+import { evaluateClips, meansByType } from '../../src/eval/evaluateClips.ts';
+import { canonicalRig as rig } from '../../src/rig/index.ts';
+import { repoRoot } from './helpers.ts';
+
+const models = join(repoRoot, 'public/models');
+const manifest = JSON.parse(readFileSync(join(models, 'agent.json'), 'utf8'));
+const recorded = manifest.evaluation?.test as
+  Record<string, { score: number; smoothness: number }> | undefined;
+const parityFile = join(repoRoot, 'tests/fixtures/shipped-parity.json');
+
+describe('the shipped agent', () => {
+  it('records where it came from', () => {
+    expect(manifest.training.command).toMatch(/rlanimate\.train/);
+    expect(manifest.training.sampleEpisodes).toBeLessThanOrEqual(200);
+    expect(manifest.training.source).toBeTruthy();
+    expect(recorded?.both).toBeDefined();
+  });
+
+  it('reproduces its export parity vectors (onnxruntime-web vs torch, 100 steps, 1e-4)', async () => {
+    expect(existsSync(parityFile)).toBe(true);
+    const parity = JSON.parse(readFileSync(parityFile, 'utf8'));
+    const pool = await AgentPool.load(directoryReader(models), rig);
+    let worst = 0;
+    for (let t = 0; t < parity.steps; t++) {
+      const a = await pool.stepObjectives(parity.objectives[t], parity.noise[t]);
+      for (let k = 0; k < 45; k++) worst = Math.max(worst, Math.abs(a[k] - parity.actions[t][k]));
+    }
+    expect(worst).toBeLessThan(1e-4);
+  });
+
+  it('scores no more than 0.1 below its recorded numbers on the procedural held-out clips', async () => {
+    const clips = proceduralDataset(rig, manifest.training.datasetSeed ?? 1).test;
+    const pool = await AgentPool.load(directoryReader(models), rig, { size: clips.length });
+    const means = meansByType(await evaluateClips(pool, rig, clips));
+    for (const kind of ['wave', 'point', 'both']) {
+      expect(means[kind].score, `${kind} score`).toBeGreaterThanOrEqual(
+        recorded![kind].score - 0.1,
+      );
+      expect(means[kind].smoothness, `${kind} smoothness`).toBeGreaterThanOrEqual(
+        recorded![kind].smoothness - 0.1,
+      );
+    }
+  }, 60_000);
+});

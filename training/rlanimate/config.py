@@ -1,0 +1,62 @@
+"""Training configuration: model sizes, Algorithm 1's schedule and the loss settings."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields
+from typing import Literal
+
+Variant = Literal["rlanimate", "single-state", "single-dynamics", "supervised"]
+Mode = Literal["point", "wave", "both"]
+VARIANTS: tuple[str, ...] = ("rlanimate", "single-state", "single-dynamics", "supervised")
+MODES: tuple[str, ...] = ("point", "wave", "both")
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    task_size: int = 128  # h, the deterministic task state (f1)
+    behaviour_size: int = 128  # g, the deterministic part of the behaviour state (f2)
+    stochastic_size: int = 16  # z, the Gaussian part of the behaviour state
+    hidden_size: int = 256  # MLP width of the portrayal, prior, posterior and animation heads
+    min_std: float = 0.1
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    variant: str = "rlanimate"
+    mode: str = "both"
+    epochs: int = 100  # one episode per behaviour per epoch: 200 sample episodes for both
+    updates_per_epoch: int = 40  # T
+    chunks: int = 16  # C
+    chunk_length: int = 40  # L
+    learning_rate: float = 1e-3
+    grad_clip: float = 100.0
+    huber_delta: float = 0.05  # L3, in action units ([0, 1] per component)
+    kl_free_nats: float = 1.0  # L2 is max(free nats, KL) per step (PlaNet's free nats)
+    kl_weight: float = 1.0
+    description_weight: float = 10.0  # L1 weight (descriptions are in metres)
+    beta_nll_weight: float = 0.001  # fits the Beta's concentration; L3 only fits its mean
+    position_weight: float = 0.0  # L3 also on joint positions through FK (metres), 0 = off
+    position_delta: float = 0.01  # Huber threshold of that term, metres
+    burn_in: bool = True  # re-run each chunk's prefix with the current model to get its start state
+    lr_decay: bool = False  # cosine decay of the learning rate to 5% over the run
+    seed: int = 1
+    threads: int = 2
+    model: ModelConfig = ModelConfig()
+
+    def __post_init__(self) -> None:
+        if self.variant not in VARIANTS:
+            raise ValueError(f"variant must be one of {', '.join(VARIANTS)}, not {self.variant!r}")
+        if self.mode not in MODES:
+            raise ValueError(f"mode must be one of {', '.join(MODES)}, not {self.mode!r}")
+        for f in ("epochs", "updates_per_epoch", "chunks", "chunk_length"):
+            if getattr(self, f) < 1:
+                raise ValueError(f"{f} must be at least 1, not {getattr(self, f)}")
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> TrainConfig:
+        known = {f.name for f in fields(cls)}
+        args = {k: v for k, v in data.items() if k in known and k != "model"}
+        return cls(**args, model=ModelConfig(**data.get("model", {})))

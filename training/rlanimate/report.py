@@ -1,0 +1,165 @@
+"""The evaluation report (DESIGN.md section 7): Table 3 for each run on the held-out test set
+and on the seen clips, Figure 4 (score per epoch), and the duration-flexibility curve, written to
+one folder as report.md, metrics.json and PNG figures.
+
+Run: python -m rlanimate.report --data data/procedural --runs runs/A [runs/B ...] --out reports/NAME
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .clips import load_dataset  # noqa: E402
+from .environment import FKEnvironment  # noqa: E402
+from .evaluation import evaluate_clips  # noqa: E402
+from .train import CHECKPOINT, load_checkpoint, prepare_from_checkpoint  # noqa: E402
+
+SCALES = [round(s, 2) for s in np.arange(0.4, 1.51, 0.1)]
+THRESHOLD = 98.5
+
+
+def _atomic_text(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def _atomic_figure(fig, path: Path) -> None:
+    tmp = path.with_name(path.stem + ".tmp.png")
+    fig.savefig(tmp, dpi=100)
+    os.replace(tmp, path)
+    plt.close(fig)
+
+
+def evaluate_run(run: Path, data_dir: Path) -> dict:
+    state = load_checkpoint(run / CHECKPOINT)
+    agent, rig, codec, config, training = prepare_from_checkpoint(state, run)
+    dataset = load_dataset(data_dir, rig)
+    env = FKEnvironment(rig, codec)
+    result = {
+        "run": str(run),
+        "variant": config.variant,
+        "mode": config.mode,
+        "training": {k: training[k] for k in ("command", "sampleEpisodes", "wallTimeS", "epochs", "source")},
+        "test": evaluate_clips(agent, env, rig, dataset.test, config.mode).means,
+        "seen": evaluate_clips(agent, env, rig, dataset.seen, config.mode).means,
+        "history": state["history"]["scores"],
+    }
+    # Duration flexibility: smoothness when each held-out objective is portrayed at a scaled length.
+    curve = []
+    for scale in SCALES:
+        means = evaluate_clips(agent, env, rig, dataset.test, config.mode, scale=scale).means
+        curve.append({"scale": scale, **{k: means[k]["smoothness"] for k in means}})
+    result["duration"] = curve
+    within = [c["scale"] for c in curve if c.get("both", 0) >= THRESHOLD]
+    result["durationRange"] = [min(within), max(within)] if within else None
+    return result
+
+
+def _row(r: dict, split: str) -> str:
+    cells = []
+    for kind in ("wave", "point", "both"):
+        m = r[split].get(kind)
+        cells += [f"{m['score']:.1f}", f"{m['smoothness']:.1f}"] if m else ["–", "–"]
+    point = r[split].get("point", {})
+    jerk = r[split].get("both", {}).get("jerk", float("nan"))
+    err = point.get("pointing_error_deg_median")
+    return (
+        f"| {r['variant']} ({r['mode']}) | " + " | ".join(cells) + f" | {err:.1f} | {jerk:.1f} |"
+        if err is not None
+        else f"| {r['variant']} ({r['mode']}) | " + " | ".join(cells) + f" | – | {jerk:.1f} |"
+    )
+
+
+def write_report(results: list[dict], out: Path, data_dir: Path) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    head = "| agent | wave score | wave smooth. | point score | point smooth. | both score | both smooth. | median pointing error (deg) | wrist jerk (m/s³) |\n|---|---|---|---|---|---|---|---|---|"
+    lines = [f"# RLAnimate evaluation: {data_dir}", "", "## Table 3, held-out test set", "", head]
+    lines += [_row(r, "test") for r in results]
+    lines += ["", "## Table 3, seen clips (from the training set)", "", head]
+    lines += [_row(r, "seen") for r in results]
+    lines += [
+        "",
+        "## Training",
+        "",
+        "| agent | sample episodes | wall time (s) | command |",
+        "|---|---|---|---|",
+    ]
+    lines += [
+        f"| {r['variant']} ({r['mode']}) | {r['training']['sampleEpisodes']} | {r['training']['wallTimeS']} | `{r['training']['command']}` |"
+        for r in results
+    ]
+    lines += ["", "## Duration flexibility (smoothness of held-out portrayals at a scaled length)", ""]
+    for r in results:
+        rng = r["durationRange"]
+        lines.append(
+            f"- {r['variant']} ({r['mode']}): smoothness >= {THRESHOLD} from {rng[0]}x to {rng[1]}x"
+            if rng
+            else f"- {r['variant']} ({r['mode']}): below {THRESHOLD} at every scale"
+        )
+    lines += ["", "![Figure 4](figure4.png)", "", "![Duration](duration.png)", ""]
+    _atomic_text(out / "report.md", "\n".join(lines))
+    _atomic_text(out / "metrics.json", json.dumps({"data": str(data_dir), "runs": results}, indent=1) + "\n")
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for r in results:
+        epochs = [h["epoch"] for h in r["history"]]
+        for split, style in (("test", "-"), ("seen", "--")):
+            ax.plot(
+                epochs,
+                [h[split]["both"]["score"] for h in r["history"]],
+                style,
+                label=f"{r['variant']} {split}",
+            )
+    ax.set_xlabel("epoch")
+    ax.set_ylabel("score")
+    ax.set_title("Figure 4: score per epoch")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    _atomic_figure(fig, out / "figure4.png")
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for r in results:
+        ax.plot(
+            [c["scale"] for c in r["duration"]],
+            [c.get("both", np.nan) for c in r["duration"]],
+            marker="o",
+            label=r["variant"],
+        )
+    ax.axhline(THRESHOLD, color="0.5", ls=":", label=f"{THRESHOLD}")
+    ax.set_xlabel("length / class mean length")
+    ax.set_ylabel("smoothness")
+    ax.set_title("Duration flexibility")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    _atomic_figure(fig, out / "duration.png")
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--data", type=Path, required=True)
+    p.add_argument("--runs", type=Path, nargs="+", required=True)
+    p.add_argument("--out", type=Path, required=True)
+    args = p.parse_args(argv)
+    try:
+        results = [evaluate_run(run, args.data) for run in args.runs]
+    except (ValueError, OSError) as e:
+        print(f"rlanimate.report: {e}", file=sys.stderr)
+        return 2
+    write_report(results, args.out, args.data)
+    print(json.dumps({"out": str(args.out), "test": {r["run"]: r["test"].get("both") for r in results}}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
