@@ -40,24 +40,39 @@ export function proceduralDataset(rig: Rig, seed: number): Dataset {
     const arm = arms[k % 2];
     test.push(proceduralPoint(rig, seed, index++, arm, drawTarget(rig, rng, arm)));
   }
-  for (const arm of arms) for (const e of TEST_EXAGGERATIONS) test.push(proceduralWave(rig, seed, index++, arm, e));
+  for (const arm of arms)
+    for (const e of TEST_EXAGGERATIONS) test.push(proceduralWave(rig, seed, index++, arm, e));
   const seen = [0, 11, 22, 33, 44, 50, 61, 72, 83, 94].map((i) => train[i].name);
   return { train, test, seen };
 }
 
 export interface DatasetSummary {
   counts: Record<string, number>;
-  pointing: { azimuthDeg: [number, number]; elevationDeg: [number, number]; distanceM: [number, number] };
+  pointing: {
+    azimuthDeg: [number, number];
+    elevationDeg: [number, number];
+    distanceM: [number, number];
+  };
   waving: { trainExaggeration: [number, number]; testExaggeration: number[] };
   durationS: Record<string, { min: number; mean: number; max: number }>;
 }
 
-export function summarize(rig: Rig, data: Dataset, shoulder: (arm: Arm) => ArrayLike<number>): DatasetSummary {
+export function summarize(
+  rig: Rig,
+  data: Dataset,
+  shoulder: (arm: Arm) => ArrayLike<number>,
+): DatasetSummary {
   const all = [...data.train, ...data.test];
-  const count = (clips: Clip[], type: string, arm?: Arm) => clips.filter((c) => c.label.type === type && (!arm || c.label.arm === arm)).length;
+  const count = (clips: Clip[], type: string, arm?: Arm) =>
+    clips.filter((c) => c.label.type === type && (!arm || c.label.arm === arm)).length;
   const counts: Record<string, number> = {};
-  for (const [split, clips] of [['train', data.train], ['test', data.test]] as const) {
-    for (const type of ['point', 'wave']) for (const arm of ['left', 'right'] as Arm[]) counts[`${split}.${type}.${arm}`] = count(clips, type, arm);
+  for (const [split, clips] of [
+    ['train', data.train],
+    ['test', data.test],
+  ] as const) {
+    for (const type of ['point', 'wave'])
+      for (const arm of ['left', 'right'] as Arm[])
+        counts[`${split}.${type}.${arm}`] = count(clips, type, arm);
   }
   counts.seen = data.seen.length;
   const span = (xs: number[]): [number, number] => [Math.min(...xs), Math.max(...xs)];
@@ -66,17 +81,30 @@ export function summarize(rig: Rig, data: Dataset, shoulder: (arm: Arm) => Array
     const s = shoulder(l.arm);
     const d = [l.target[0] - s[0], l.target[1] - s[1], l.target[2] - s[2]];
     const r = Math.hypot(d[0], d[1], d[2]);
-    return { az: (Math.atan2(d[0], d[2]) * 180) / Math.PI, el: (Math.asin(d[1] / r) * 180) / Math.PI, r };
+    return {
+      az: (Math.atan2(d[0], d[2]) * 180) / Math.PI,
+      el: (Math.asin(d[1] / r) * 180) / Math.PI,
+      r,
+    };
   });
-  const waves = (clips: Clip[]) => clips.flatMap((c) => (c.label.type === 'wave' ? [c.label.exaggeration] : []));
+  const waves = (clips: Clip[]) =>
+    clips.flatMap((c) => (c.label.type === 'wave' ? [c.label.exaggeration] : []));
   const durationS: DatasetSummary['durationS'] = {};
   for (const type of ['point', 'wave']) {
     const d = all.filter((c) => c.label.type === type).map((c) => c.rotations.length / rig.fps);
-    durationS[type] = { min: Math.min(...d), mean: d.reduce((a, b) => a + b, 0) / d.length, max: Math.max(...d) };
+    durationS[type] = {
+      min: Math.min(...d),
+      mean: d.reduce((a, b) => a + b, 0) / d.length,
+      max: Math.max(...d),
+    };
   }
   return {
     counts,
-    pointing: { azimuthDeg: span(angles.map((a) => a.az)), elevationDeg: span(angles.map((a) => a.el)), distanceM: span(angles.map((a) => a.r)) },
+    pointing: {
+      azimuthDeg: span(angles.map((a) => a.az)),
+      elevationDeg: span(angles.map((a) => a.el)),
+      distanceM: span(angles.map((a) => a.r)),
+    },
     waving: { trainExaggeration: span(waves(data.train)), testExaggeration: waves(data.test) },
     durationS,
   };

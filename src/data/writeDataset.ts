@@ -18,15 +18,23 @@ export interface DatasetIndex {
   seen: string[];
 }
 
-export function writeDataset(out: string, data: Dataset, meta: { source: string; seed: number | null; rigSha256: string }, summary: DatasetSummary, replace = false): void {
+export function writeDataset(
+  out: string,
+  data: Dataset,
+  meta: { source: string; seed: number | null; rigSha256: string },
+  summary: DatasetSummary,
+  replace = false,
+): void {
   const dest = resolve(out);
-  if (existsSync(dest) && !replace) throw new Error(`${out} already exists; pass --force to replace it`);
+  if (existsSync(dest) && !replace)
+    throw new Error(`${out} already exists; pass --force to replace it`);
   mkdirSync(dirname(dest), { recursive: true });
   const tmp = `${dest}.tmp-${process.pid}`;
   rmSync(tmp, { recursive: true, force: true });
   try {
     mkdirSync(join(tmp, 'clips'), { recursive: true });
-    for (const clip of [...data.train, ...data.test]) writeFileSync(join(tmp, 'clips', `${clip.name}.json`), JSON.stringify(clip));
+    for (const clip of [...data.train, ...data.test])
+      writeFileSync(join(tmp, 'clips', `${clip.name}.json`), JSON.stringify(clip));
     const index: DatasetIndex = {
       format: 'rlanimate-dataset',
       version: 1,

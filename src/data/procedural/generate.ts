@@ -14,13 +14,22 @@ import { drawWavingStyle, wavingFrames } from './waving.ts';
 export const PROCEDURAL_VERSION = 'procedural-1';
 
 /** A target over the front hemisphere: azimuth within +-80 deg, elevation -30..60 deg, 0.5..3 m from the shoulder. */
-export function drawTarget(rig: Rig, rng: SeededRandom, arm: Arm, ranges = { azimuth: [-80, 80], elevation: [-30, 60], distance: [0.5, 3] }): [number, number, number] {
+export function drawTarget(
+  rig: Rig,
+  rng: SeededRandom,
+  arm: Arm,
+  ranges = { azimuth: [-80, 80], elevation: [-30, 60], distance: [0.5, 3] },
+): [number, number, number] {
   const az = (rng.uniform(ranges.azimuth[0], ranges.azimuth[1]) * Math.PI) / 180;
   const el = (rng.uniform(ranges.elevation[0], ranges.elevation[1]) * Math.PI) / 180;
   const r = rng.uniform(ranges.distance[0], ranges.distance[1]);
   const s = shoulderRestPosition(rig, arm);
   const round = (v: number) => Math.round(v * 1e6) / 1e6;
-  return [round(s[0] + r * Math.sin(az) * Math.cos(el)), round(s[1] + r * Math.sin(el)), round(s[2] + r * Math.cos(az) * Math.cos(el))];
+  return [
+    round(s[0] + r * Math.sin(az) * Math.cos(el)),
+    round(s[1] + r * Math.sin(el)),
+    round(s[2] + r * Math.cos(az) * Math.cos(el)),
+  ];
 }
 
 function mirrored(rig: Rig, frames: Float64Array[]): Float64Array[] {
@@ -32,24 +41,49 @@ function mirrored(rig: Rig, frames: Float64Array[]): Float64Array[] {
   });
 }
 
-export function proceduralPoint(rig: Rig, seed: number, index: number, arm: Arm, target: [number, number, number]): Clip {
+export function proceduralPoint(
+  rig: Rig,
+  seed: number,
+  index: number,
+  arm: Arm,
+  target: [number, number, number],
+): Clip {
   pointDirection(rig, target, arm); // refuses a target at the shoulder or not finite
   const rng = new SeededRandom(seed).fork(index);
   const style = drawPointingStyle(rng);
   const breath = rng.uniform(0.004, 0.01);
-  const leftTarget: [number, number, number] = arm === 'left' ? target : [-target[0], target[1], target[2]];
+  const leftTarget: [number, number, number] =
+    arm === 'left' ? target : [-target[0], target[1], target[2]];
   let frames = pointingFrames(rig, leftTarget, style, breath);
   if (arm === 'right') frames = mirrored(rig, frames);
   const name = `point-${arm}-${String(index).padStart(3, '0')}`;
-  return makeClip(rig, name, frames, { type: 'point', arm, target, frames: frames.length }, { source: `procedural:${seed}:${index}`, sha256: null, importer: PROCEDURAL_VERSION });
+  return makeClip(
+    rig,
+    name,
+    frames,
+    { type: 'point', arm, target, frames: frames.length },
+    { source: `procedural:${seed}:${index}`, sha256: null, importer: PROCEDURAL_VERSION },
+  );
 }
 
-export function proceduralWave(rig: Rig, seed: number, index: number, arm: Arm, exaggeration: number): Clip {
+export function proceduralWave(
+  rig: Rig,
+  seed: number,
+  index: number,
+  arm: Arm,
+  exaggeration: number,
+): Clip {
   const rng = new SeededRandom(seed).fork(index);
   const style = drawWavingStyle(rng);
   const breath = rng.uniform(0.004, 0.01);
   let frames = wavingFrames(rig, exaggeration, style, breath);
   if (arm === 'right') frames = mirrored(rig, frames);
   const name = `wave-${arm}-${String(index).padStart(3, '0')}`;
-  return makeClip(rig, name, frames, { type: 'wave', arm, exaggeration, frames: frames.length }, { source: `procedural:${seed}:${index}`, sha256: null, importer: PROCEDURAL_VERSION });
+  return makeClip(
+    rig,
+    name,
+    frames,
+    { type: 'wave', arm, exaggeration, frames: frames.length },
+    { source: `procedural:${seed}:${index}`, sha256: null, importer: PROCEDURAL_VERSION },
+  );
 }

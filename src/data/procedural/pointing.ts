@@ -51,21 +51,36 @@ export function drawPointingStyle(rng: SeededRandom): PointingStyle {
 const SPINE = ['Spine', 'Spine1', 'Spine2'];
 
 /** The pose at the apex of a left-arm point at `target` (root frame). */
-export function pointingApex(rig: Rig, target: ArrayLike<number>, style: PointingStyle): { pose: Float64Array; errorDeg: number } {
+export function pointingApex(
+  rig: Rig,
+  target: ArrayLike<number>,
+  style: PointingStyle,
+): { pose: Float64Array; errorDeg: number } {
   const pose = neutralPose(rig);
-  const shoulder = fkRig(rig, pose).positions.slice(rig.index('LeftArm') * 3, rig.index('LeftArm') * 3 + 3);
+  const shoulder = fkRig(rig, pose).positions.slice(
+    rig.index('LeftArm') * 3,
+    rig.index('LeftArm') * 3 + 3,
+  );
   const d = [target[0] - shoulder[0], target[1] - shoulder[1], target[2] - shoulder[2]];
   const azimuth = Math.atan2(d[0], d[2]);
   const elevation = Math.atan2(d[1], Math.hypot(d[0], d[2]));
   // Torso: twist about Y towards the target and a lean along the pointing direction.
   for (const name of SPINE) {
-    setDelta(rig, pose, rig.index(name), [(-style.leanGain * elevation) / 3, (style.twistGain * azimuth) / 3, 0]);
+    setDelta(rig, pose, rig.index(name), [
+      (-style.leanGain * elevation) / 3,
+      (style.twistGain * azimuth) / 3,
+      0,
+    ]);
   }
   // Collar rise for high targets (about +Z lifts the left collar).
   setDelta(rig, pose, rig.index('LeftShoulder'), [0, 0, style.collarGain * Math.max(0, elevation)]);
   // Elbow slightly bent, more for a near target so the finger stops short of it; index straight.
   const reach = Math.hypot(d[0], d[1], d[2]);
-  setDelta(rig, pose, rig.index('LeftForeArm'), [0, -Math.max(style.elbowBend, elbowFlexForReach(rig, reach - 0.3)), 0]);
+  setDelta(rig, pose, rig.index('LeftForeArm'), [
+    0,
+    -Math.max(style.elbowBend, elbowFlexForReach(rig, reach - 0.3)),
+    0,
+  ]);
   lookAt(rig, pose, target, style.headShare);
   const { errorDeg } = aimArm(rig, pose, 'Left', rig.index('LeftArm'), target);
   return { pose, errorDeg };
@@ -108,7 +123,11 @@ function lookAt(rig: Rig, pose: Float64Array, target: ArrayLike<number>, headSha
   log(v, 0, delta, 0);
   const neck = rig.index('Neck'),
     head = rig.index('Head');
-  setDelta(rig, pose, neck, [v[0] * (1 - headShare), v[1] * (1 - headShare), v[2] * (1 - headShare)]);
+  setDelta(rig, pose, neck, [
+    v[0] * (1 - headShare),
+    v[1] * (1 - headShare),
+    v[2] * (1 - headShare),
+  ]);
   setDelta(rig, pose, head, [v[0] * headShare, v[1] * headShare, v[2] * headShare]);
 }
 
@@ -117,12 +136,23 @@ const BODY = ['Spine', 'Spine1', 'Spine2', 'LeftShoulder'];
 const GAZE = ['Neck', 'Head'];
 
 /** The frames [J * 4] of a left-arm point at `target`, at the rig's frame rate. */
-export function pointingFrames(rig: Rig, target: ArrayLike<number>, style: PointingStyle, breath: number): Float64Array[] {
+export function pointingFrames(
+  rig: Rig,
+  target: ArrayLike<number>,
+  style: PointingStyle,
+  breath: number,
+): Float64Array[] {
   const { pose: apex } = pointingApex(rig, target, style);
   const rest = neutralPose(rig);
   const fps = rig.fps;
   const n = (s: number) => Math.max(1, Math.round(s * fps));
-  const [lead, reach, hold, back, tail] = [n(style.lead), n(style.reach), n(style.hold), n(style.back), n(style.tail)];
+  const [lead, reach, hold, back, tail] = [
+    n(style.lead),
+    n(style.reach),
+    n(style.hold),
+    n(style.back),
+    n(style.tail),
+  ];
   const total = lead + reach + hold + back + tail;
   const idx = (names: string[]) => names.map((x) => rig.index(x));
   const arm = idx(ARM_CHAIN),
@@ -135,7 +165,12 @@ export function pointingFrames(rig: Rig, target: ArrayLike<number>, style: Point
     // Progress through the outward (reach) and return phases; gaze runs ahead of the hand.
     const out = (tt: number) => (tt <= 0 ? 0 : tt >= reach ? 1 : tt / reach);
     const ret = (tt: number) => (tt <= reach + hold ? 0 : Math.min(1, (tt - reach - hold) / back));
-    const armS = t < reach + hold ? (t < reach ? reachWithOvershoot(out(t), style.overshoot, style.settle) : 1) : 1 - minimumJerk(ret(t));
+    const armS =
+      t < reach + hold
+        ? t < reach
+          ? reachWithOvershoot(out(t), style.overshoot, style.settle)
+          : 1
+        : 1 - minimumJerk(ret(t));
     const lag = 0.12 * reach;
     const bodyS = minimumJerk(out(t - lag)) * (1 - minimumJerk(ret(t - lag * 0.5)));
     const lead_ = style.gazeLead * fps;

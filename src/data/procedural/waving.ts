@@ -47,7 +47,10 @@ export function drawWavingStyle(rng: SeededRandom): WavingStyle {
 const deg = Math.PI / 180;
 
 /** What exaggeration e gives: upper-arm elevation (rad), oscillation amplitude (rad), tempo (Hz). */
-export function waveShape(e: number, style: WavingStyle): { elevation: number; amplitude: number; tempo: number } {
+export function waveShape(
+  e: number,
+  style: WavingStyle,
+): { elevation: number; amplitude: number; tempo: number } {
   return {
     elevation: (-30 + 60 * e) * deg + style.elevationJitter,
     amplitude: (12 + 28 * e) * deg + style.amplitudeJitter,
@@ -60,7 +63,8 @@ export function wavePose(rig: Rig, e: number, style: WavingStyle): Float64Array 
   const pose = neutralPose(rig);
   const { elevation } = waveShape(e, style);
   setDelta(rig, pose, rig.index('LeftShoulder'), [0, 0, 0.15 + 0.2 * e]);
-  for (const name of ['Spine', 'Spine1', 'Spine2']) setDelta(rig, pose, rig.index(name), [0, 0, (-0.03 * e) / 3]);
+  for (const name of ['Spine', 'Spine1', 'Spine2'])
+    setDelta(rig, pose, rig.index(name), [0, 0, (-0.03 * e) / 3]);
   // Arm global rotation: twist the T-pose arm -90 degrees about its length (palm forward,
   // elbow hinge forward), then raise it about Z; expressed in the collar's frame.
   const want = new Float64Array(4),
@@ -80,7 +84,12 @@ export function wavePose(rig: Rig, e: number, style: WavingStyle): Float64Array 
 }
 
 /** The frames [J * 4] of a left-arm wave with exaggeration e. */
-export function wavingFrames(rig: Rig, e: number, style: WavingStyle, breath: number): Float64Array[] {
+export function wavingFrames(
+  rig: Rig,
+  e: number,
+  style: WavingStyle,
+  breath: number,
+): Float64Array[] {
   const rest = neutralPose(rig);
   const up = wavePose(rig, e, style);
   const { amplitude, tempo } = waveShape(e, style);
@@ -94,7 +103,14 @@ export function wavingFrames(rig: Rig, e: number, style: WavingStyle, breath: nu
   const frames: Float64Array[] = [];
   for (let f = 0; f < total; f++) {
     const t = f - lead;
-    const s = t <= 0 ? 0 : t < raise ? minimumJerk(t / raise) : t < raise + wave ? 1 : 1 - minimumJerk((t - raise - wave) / lower);
+    const s =
+      t <= 0
+        ? 0
+        : t < raise
+          ? minimumJerk(t / raise)
+          : t < raise + wave
+            ? 1
+            : 1 - minimumJerk((t - raise - wave) / lower);
     const pose = Float64Array.from(rest);
     blendPoses(rest, up, s, pose);
     // Oscillation starts as the hand arrives and fades as it leaves (smooth envelope).
@@ -107,7 +123,11 @@ export function wavingFrames(rig: Rig, e: number, style: WavingStyle, breath: nu
     const wrist = amplitude * style.wristShare * envelope * Math.sin(phase - style.wristLag);
     rotateLocal(pose, forearm, [0, swing, 0]);
     rotateLocal(pose, hand, [0, wrist, 0]);
-    rotateLocal(pose, rig.index('Spine2'), [0, 0, 0.02 * style.swayGain * (0.3 + e) * envelope * Math.sin(phase - 0.5)]);
+    rotateLocal(pose, rig.index('Spine2'), [
+      0,
+      0,
+      0.02 * style.swayGain * (0.3 + e) * envelope * Math.sin(phase - 0.5),
+    ]);
     const b = breath * Math.sin((2 * Math.PI * f) / (fps * 3.5));
     rotateLocal(pose, rig.index('Spine1'), [b, 0, 0]);
     frames.push(pose);
