@@ -4,6 +4,7 @@ import { benchCommand, benchUsage } from './benchCommand.ts';
 import { datasetCommand, datasetUsage } from './datasetCommand.ts';
 import { evalCommand, evalUsage } from './evalCommand.ts';
 import { fkCommand, fkUsage } from './fkCommand.ts';
+import { generateCommand, generateUsage } from './generateCommand.ts';
 import { metricsCommand, metricsUsage } from './metricsCommand.ts';
 
 const commands: Record<string, (argv: string[]) => string | Promise<string>> = {
@@ -12,6 +13,7 @@ const commands: Record<string, (argv: string[]) => string | Promise<string>> = {
   dataset: datasetCommand,
   eval: evalCommand,
   bench: benchCommand,
+  generate: generateCommand,
 };
 
 const usage = [
@@ -21,6 +23,7 @@ const usage = [
   `  ${datasetUsage}`,
   `  ${evalUsage}`,
   `  ${benchUsage}`,
+  `  ${generateUsage}`,
 ].join('\n');
 
 /** Runs one command; returns the exit code. */

@@ -1,0 +1,64 @@
+/** `rlanimate generate`: a gesture as a clip or as BVH that three.js's BVHLoader reads back. */
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { AnimationMixer, LoopOnce, Vector3 } from 'three';
+import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
+import { describe, expect, it } from 'vitest';
+import { clipPoses } from '../../src/data/clip.ts';
+import { canonicalRig as rig, fkRig } from '../../src/rig/index.ts';
+import { repoRoot } from './helpers.ts';
+
+const dir = mkdtempSync(join(tmpdir(), 'rlanimate-gen-'));
+const models = join(repoRoot, 'tests/fixtures/agent-tiny');
+const cli = (...args: string[]) =>
+  spawnSync(
+    'node',
+    [join(repoRoot, 'bin/rlanimate.mjs'), 'generate', '--models', models, ...args],
+    { encoding: 'utf8' },
+  );
+
+describe('rlanimate generate', () => {
+  it('writes a clip and the same gesture as BVH; BVHLoader reads it back to the same joint positions', () => {
+    const args = ['--type', 'point', '--target=0.8,0.4,1.5', '--frames', '20'];
+    expect(cli(...args, '--out', join(dir, 'p.json')).status).toBe(0);
+    expect(cli(...args, '--out', join(dir, 'p.bvh')).status).toBe(0);
+    const poses = clipPoses(rig, JSON.parse(readFileSync(join(dir, 'p.json'), 'utf8')));
+    expect(poses).toHaveLength(20);
+    const bvh = new BVHLoader().parse(readFileSync(join(dir, 'p.bvh'), 'utf8'));
+    expect(bvh.clip.tracks.length).toBeGreaterThan(60);
+    const root = bvh.skeleton.bones[0];
+    const mixer = new AnimationMixer(root);
+    const action = mixer.clipAction(bvh.clip).setLoop(LoopOnce, 1);
+    action.clampWhenFinished = true;
+    action.play();
+    for (const frame of [0, 10, 19]) {
+      mixer.setTime(frame / rig.fps);
+      root.updateMatrixWorld(true);
+      const fk = fkRig(rig, poses[frame]).positions;
+      for (const name of ['LeftHand', 'LeftHandIndex1', 'RightHand', 'Head']) {
+        const bone = bvh.skeleton.bones.find((b) => b.name === name)!;
+        const p = bone.getWorldPosition(new Vector3()).multiplyScalar(0.01); // centimetres
+        const j = rig.index(name) * 3;
+        expect(
+          p.distanceTo(new Vector3(fk[j], fk[j + 1] + rig.rootHeight, fk[j + 2])),
+          `${name} @${frame}`,
+        ).toBeLessThan(2e-3);
+      }
+    }
+  });
+  it.each([
+    [['--type', 'point', '--out', join(dir, 'x.json')], /needs --target/],
+    [['--type', 'dance', '--out', join(dir, 'x.json')], /usage/],
+    [
+      ['--type', 'wave', '--exaggeration', '3', '--out', join(dir, 'x.json')],
+      /exaggeration must be a number in \[0, 1\]/,
+    ],
+    [['--type', 'wave', '--out', join(dir, 'x.glb')], /glTF output is not built yet/],
+  ])('%j exits 2 with a clear message', (args, message) => {
+    const r = cli(...(args as string[]));
+    expect(r.status).toBe(2);
+    expect(r.stderr).toMatch(message);
+  });
+});
