@@ -33,7 +33,7 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
         (a) => a.busy || a.wave({ arm: 'right', exaggeration: 0.5, frames: 3000 }),
       );
     restart();
-    const t = await timeAsync(runs, 30, async () => {
+    const t = await timeAsync(runs, 100, async () => {
       restart();
       await pool.step();
     });
@@ -72,7 +72,8 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
   const clip = new AnimationClip(
     'canned wave',
     times[times.length - 1],
-    bones.map((b, k) => new QuaternionKeyframeTrack(`${b.name}.quaternion`, times, values[k])),
+    // By uuid: PropertyBinding does not accept the colon of `mixamorig:` names.
+    bones.map((b, k) => new QuaternionKeyframeTrack(`${b.uuid}.quaternion`, times, values[k])),
   );
   const mixer = new AnimationMixer(character);
   mixer.clipAction(clip).play();
