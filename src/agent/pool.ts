@@ -131,7 +131,7 @@ export class GestureAgent {
     return gesture;
   }
 
-  /** @internal advances the gesture clock after a step; returns whether the agent moved. */
+  /** @internal after a step: ends a finished gesture (with its event) and starts the next queued one. */
   advance(): void {
     const a = this.active;
     if (!a) return;

@@ -71,14 +71,10 @@ def _row(r: dict, split: str) -> str:
     for kind in ("wave", "point", "both"):
         m = r[split].get(kind)
         cells += [f"{m['score']:.1f}", f"{m['smoothness']:.1f}"] if m else ["–", "–"]
-    point = r[split].get("point", {})
-    jerk = r[split].get("both", {}).get("jerk", float("nan"))
-    err = point.get("pointing_error_deg_median")
-    return (
-        f"| {r['variant']} ({r['mode']}) | " + " | ".join(cells) + f" | {err:.1f} | {jerk:.1f} |"
-        if err is not None
-        else f"| {r['variant']} ({r['mode']}) | " + " | ".join(cells) + f" | – | {jerk:.1f} |"
-    )
+    err = r[split].get("point", {}).get("pointing_error_deg_median")
+    cells.append("–" if err is None else f"{err:.1f}")
+    cells.append(f"{r[split].get('both', {}).get('jerk', float('nan')):.1f}")
+    return f"| {r['variant']} ({r['mode']}) | " + " | ".join(cells) + " |"
 
 
 def write_report(results: list[dict], out: Path, data_dir: Path) -> None:

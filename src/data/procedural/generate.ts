@@ -6,7 +6,7 @@
 import { pointDirection, shoulderRestPosition, type Arm } from '../../rig/objective.ts';
 import { mirrorMap, mirrorPose } from '../../rig/pose.ts';
 import type { Rig } from '../../rig/rig.ts';
-import { makeClip, type Clip } from '../clip.ts';
+import { makeClip, type Clip, type ClipLabel } from '../clip.ts';
 import { SeededRandom } from '../random.ts';
 import { drawPointingStyle, pointingFrames } from './pointing.ts';
 import { drawWavingStyle, wavingFrames } from './waving.ts';
@@ -54,16 +54,8 @@ export function proceduralPoint(
   const breath = rng.uniform(0.004, 0.01);
   const leftTarget: [number, number, number] =
     arm === 'left' ? target : [-target[0], target[1], target[2]];
-  let frames = pointingFrames(rig, leftTarget, style, breath);
-  if (arm === 'right') frames = mirrored(rig, frames);
-  const name = `point-${arm}-${String(index).padStart(3, '0')}`;
-  return makeClip(
-    rig,
-    name,
-    frames,
-    { type: 'point', arm, target, frames: frames.length },
-    { source: `procedural:${seed}:${index}`, sha256: null, importer: PROCEDURAL_VERSION },
-  );
+  const frames = pointingFrames(rig, leftTarget, style, breath);
+  return finish(rig, seed, index, arm, frames, { type: 'point', arm, target, frames: 0 });
 }
 
 export function proceduralWave(
@@ -76,14 +68,26 @@ export function proceduralWave(
   const rng = new SeededRandom(seed).fork(index);
   const style = drawWavingStyle(rng);
   const breath = rng.uniform(0.004, 0.01);
-  let frames = wavingFrames(rig, exaggeration, style, breath);
-  if (arm === 'right') frames = mirrored(rig, frames);
-  const name = `wave-${arm}-${String(index).padStart(3, '0')}`;
+  const frames = wavingFrames(rig, exaggeration, style, breath);
+  return finish(rig, seed, index, arm, frames, { type: 'wave', arm, exaggeration, frames: 0 });
+}
+
+/** Mirrors a left-arm gesture for the right arm, then names and labels the clip. */
+function finish(
+  rig: Rig,
+  seed: number,
+  index: number,
+  arm: Arm,
+  left: Float64Array[],
+  label: ClipLabel,
+): Clip {
+  const frames = arm === 'right' ? mirrored(rig, left) : left;
+  const name = `${label.type}-${arm}-${String(index).padStart(3, '0')}`;
   return makeClip(
     rig,
     name,
     frames,
-    { type: 'wave', arm, exaggeration, frames: frames.length },
+    { ...label, frames: frames.length },
     { source: `procedural:${seed}:${index}`, sha256: null, importer: PROCEDURAL_VERSION },
   );
 }
