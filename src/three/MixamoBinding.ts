@@ -3,19 +3,31 @@
  * three-vrm's VRMHumanoidRig: each real bone's world rotation is the canonical joint's global
  * rotation times a constant rest correction, which also aligns the canonical bone direction with
  * the real one, so characters whose rest pose is not an exact T-pose still point where the
- * canonical rig points. Bones are found by name, whatever their prefix. Nothing allocates per
+ * canonical rig points. Bones are found by name, whatever their prefix or naming scheme (three/boneNames.ts). Nothing allocates per
  * frame.
  */
-import { Bone, Object3D, Quaternion, Vector3 } from 'three';
+import { Object3D, Quaternion, Vector3 } from 'three';
 import { mul, type Vec } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
-import { canonicalBoneName } from './boneNames.ts';
+import { findSkeleton } from './boneNames.ts';
+
+/** Joints a character must have to point and wave. */
+export const REQUIRED_BONES = [
+  'Hips',
+  'Spine',
+  'LeftArm',
+  'LeftForeArm',
+  'LeftHand',
+  'RightArm',
+  'RightForeArm',
+  'RightHand',
+];
 
 const _q = new Quaternion();
 
 export interface BoundJoint {
   joint: number;
-  bone: Bone;
+  bone: Object3D;
   /** Index (into `joints`) of the nearest bound ancestor, -1 for the root. */
   parent: number;
   /** World rotation = canonical global rotation * correction. */
@@ -35,23 +47,10 @@ export class MixamoBinding {
     readonly rig: Rig,
     readonly root: Object3D,
   ) {
-    const bones = new Map<string, Bone>();
-    root.traverse((o) => {
-      if ((o as Bone).isBone) {
-        const name = canonicalBoneName(o.name);
-        if (!bones.has(name)) bones.set(name, o as Bone);
-      }
-    });
-    for (const required of [
-      'Hips',
-      'Spine',
-      'LeftArm',
-      'LeftForeArm',
-      'LeftHand',
-      'RightArm',
-      'RightForeArm',
-      'RightHand',
-    ]) {
+    const match = findSkeleton(rig.joints, root);
+    const bones = new Map<string, Object3D>();
+    match?.nodes.forEach((node, j) => node && bones.set(rig.joints[j], node));
+    for (const required of REQUIRED_BONES) {
       if (!bones.has(required))
         throw new Error(
           `not a Mixamo character: no bone named ${required} (with any mixamorig prefix)`,

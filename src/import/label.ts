@@ -1,0 +1,221 @@
+/**
+ * Auto-labelling of imported motion, on the 10 metric joints (shoulder, arm, forearm, hand,
+ * index base per side) in the root frame, so labels and metrics see the same positions:
+ * - the arm is the side whose wrist travels further;
+ * - leading and trailing rest (both hands within REST_M of the first or last frame) is trimmed;
+ * - the motion's own type: a wave swings the raised forearm to and fro. The index base's path
+ *   about the elbow is followed on each axis and its turns of more than STROKE_M counted; with
+ *   WAVE_REVERSALS or more on one axis (two swings out and back) while the forearm points at
+ *   least WAVE_FOREARM_ELEVATION upwards (its 75th percentile), the motion is waving. A reach
+ *   out and back turns once or twice; an angry, jabbing point turns often with a level forearm;
+ * - the pointing target is on the index finger's ray (wrist to index base) at the apex frame of
+ *   the metrics (apexFrame), TARGET_DISTANCE_M beyond the index base (a clip shows a direction,
+ *   not a distance);
+ * - the wave measure: oscillation amplitude (RMS of that residual) and hand height (90th
+ *   percentile of hand above shoulder), both over the arm's length; scaleWaveExaggeration maps
+ *   them to [0, 1] over a corpus.
+ */
+import { apexFrame, type PositionSequence } from '../metrics/index.ts';
+import type { Arm } from '../rig/objective.ts';
+
+export const REST_M = 0.015;
+export const REST_MARGIN_FRAMES = 3;
+export const STROKE_M = 0.05;
+// On ../shared/mixamo, points that turn often keep the forearm level or lower (<= 0.01) and
+// waves raise it (>= 0.23); 0.15 (9 degrees up) lies between.
+export const WAVE_FOREARM_ELEVATION = 0.15;
+export const WAVE_REVERSALS = 4;
+export const SMOOTHING_FRAMES = 15;
+export const TARGET_DISTANCE_M = 1.5;
+
+const FRAME = 30;
+const SIDE = { left: 0, right: 5 } as const;
+const SHOULDER = 1,
+  ELBOW = 2,
+  WRIST = 3,
+  INDEX = 4;
+
+function at(x: PositionSequence, t: number, joint: number): [number, number, number] {
+  const o = t * FRAME + joint * 3;
+  return [x.data[o], x.data[o + 1], x.data[o + 2]];
+}
+
+const dist = (a: number[], b: number[]) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+
+/** The frames [start, end] (inclusive) left after trimming rest at both ends, or null if still. */
+export function activeRange(x: PositionSequence): [number, number] | null {
+  const hands = [SIDE.left + WRIST, SIDE.right + WRIST];
+  const moved = (t: number, ref: number) =>
+    hands.some((j) => dist(at(x, t, j), at(x, ref, j)) > REST_M);
+  let first = -1,
+    last = -1;
+  for (let t = 0; t < x.frames; t++)
+    if (moved(t, 0)) {
+      first = t;
+      break;
+    }
+  for (let t = x.frames - 1; t >= 0; t--)
+    if (moved(t, x.frames - 1)) {
+      last = t;
+      break;
+    }
+  if (first < 0 || last < 0) return null;
+  return [
+    Math.max(0, first - REST_MARGIN_FRAMES),
+    Math.min(x.frames - 1, last + REST_MARGIN_FRAMES),
+  ];
+}
+
+export function wristTravel(x: PositionSequence, arm: Arm): number {
+  let s = 0;
+  for (let t = 1; t < x.frames; t++)
+    s += dist(at(x, t, SIDE[arm] + WRIST), at(x, t - 1, SIDE[arm] + WRIST));
+  return s;
+}
+
+export interface Oscillation {
+  /** Turns of the index base about the elbow of more than STROKE_M, on its busiest axis. */
+  reversals: number;
+  /** RMS of the hand's deviation from its 0.5 s moving average, metres. */
+  amplitudeM: number;
+  /** 75th percentile of the forearm's elevation (the vertical part of elbow to wrist). */
+  forearmElevation: number;
+}
+
+/** Reversals of a 1-D path with hysteresis: a turn counts once the path has come back `stroke`. */
+export function reversals(path: ArrayLike<number>, stroke: number): number {
+  let count = 0,
+    direction = 0,
+    hi = -Infinity,
+    lo = Infinity;
+  for (let t = 0; t < path.length; t++) {
+    const s = path[t];
+    hi = Math.max(hi, s);
+    lo = Math.min(lo, s);
+    if (direction >= 0 && s < hi - stroke) {
+      if (direction > 0) count++;
+      direction = -1;
+      hi = lo = s;
+    } else if (direction <= 0 && s > lo + stroke) {
+      if (direction < 0) count++;
+      direction = 1;
+      hi = lo = s;
+    }
+  }
+  return count;
+}
+
+const percentile = (xs: number[], q: number) => {
+  const sorted = [...xs].sort((a, b) => a - b);
+  return sorted[Math.min(sorted.length - 1, Math.floor(q * sorted.length))];
+};
+
+export function oscillation(x: PositionSequence, arm: Arm): Oscillation {
+  const s = SIDE[arm];
+  const turns = [0, 1, 2].map((c) =>
+    reversals(
+      Array.from({ length: x.frames }, (_, t) => at(x, t, s + INDEX)[c] - at(x, t, s + ELBOW)[c]),
+      STROKE_M,
+    ),
+  );
+  const elevation = Array.from({ length: x.frames }, (_, t) => {
+    const e = at(x, t, s + ELBOW),
+      w = at(x, t, s + WRIST);
+    return (w[1] - e[1]) / (dist(e, w) || 1);
+  });
+  const rel = Array.from({ length: x.frames }, (_, t) => {
+    const h = at(x, t, s + WRIST),
+      sh = at(x, t, s + SHOULDER);
+    return [h[0] - sh[0], h[1] - sh[1], h[2] - sh[2]];
+  });
+  const half = Math.floor(SMOOTHING_FRAMES / 2);
+  let sq = 0;
+  rel.forEach((p, t) => {
+    const lo = Math.max(0, t - half),
+      hi = Math.min(x.frames - 1, t + half);
+    for (let c = 0; c < 3; c++) {
+      let mean = 0;
+      for (let k = lo; k <= hi; k++) mean += rel[k][c] / (hi - lo + 1);
+      sq += (p[c] - mean) ** 2;
+    }
+  });
+  return {
+    reversals: Math.max(...turns),
+    amplitudeM: Math.sqrt(sq / x.frames),
+    forearmElevation: percentile(elevation, 0.75),
+  };
+}
+
+/** 90th percentile of the hand's height above its shoulder, metres. */
+export function handHeight(x: PositionSequence, arm: Arm): number {
+  const h = Array.from(
+    { length: x.frames },
+    (_, t) => at(x, t, SIDE[arm] + WRIST)[1] - at(x, t, SIDE[arm] + SHOULDER)[1],
+  ).sort((a, b) => a - b);
+  return h[Math.min(h.length - 1, Math.floor(0.9 * h.length))];
+}
+
+/** Distance from shoulder to wrist in the first frame (the arm's length on this rig). */
+function armLength(x: PositionSequence, arm: Arm): number {
+  const s = SIDE[arm];
+  return dist(at(x, 0, s + SHOULDER), at(x, 0, s + 2)) + dist(at(x, 0, s + 2), at(x, 0, s + WRIST));
+}
+
+export interface MotionLabel {
+  arm: Arm;
+  travelM: { left: number; right: number };
+  motionType: 'point' | 'wave';
+  oscillation: Oscillation;
+  /** Wave measure inputs, relative to the arm's length. */
+  waveMeasure: { amplitude: number; height: number };
+  apexFrame: number;
+  target: [number, number, number];
+}
+
+export function labelMotion(x: PositionSequence): MotionLabel {
+  const travelM = { left: wristTravel(x, 'left'), right: wristTravel(x, 'right') };
+  const arm: Arm = travelM.left >= travelM.right ? 'left' : 'right';
+  const osc = oscillation(x, arm);
+  const length = armLength(x, arm);
+  const apex = apexFrame(x, arm);
+  const w = at(x, apex, SIDE[arm] + WRIST),
+    i = at(x, apex, SIDE[arm] + INDEX);
+  const ray = [i[0] - w[0], i[1] - w[1], i[2] - w[2]];
+  const n = Math.hypot(...ray) || 1;
+  const round = (v: number) => Math.round(v * 1e6) / 1e6;
+  return {
+    arm,
+    travelM,
+    motionType:
+      osc.reversals >= WAVE_REVERSALS && osc.forearmElevation >= WAVE_FOREARM_ELEVATION
+        ? 'wave'
+        : 'point',
+    oscillation: osc,
+    waveMeasure: { amplitude: osc.amplitudeM / length, height: handHeight(x, arm) / length },
+    apexFrame: apex,
+    target: [0, 1, 2].map((c) => round(i[c] + (ray[c] / n) * TARGET_DISTANCE_M)) as [
+      number,
+      number,
+      number,
+    ],
+  };
+}
+
+export type WaveMeasure = MotionLabel['waveMeasure'];
+
+/**
+ * Exaggeration in [0, 1] over a corpus: amplitude and height are each min-max scaled over the
+ * corpus and averaged, and the average is min-max scaled again, so the corpus spans exactly
+ * [0, 1]. The returned function applies the corpus's scale to any measure (a re-scaled wave
+ * too), clamped to [0, 1].
+ */
+export function waveExaggerationScale(corpus: WaveMeasure[]): (m: WaveMeasure) => number {
+  if (corpus.length === 0) throw new Error('no waves to scale the exaggeration over');
+  const span = (xs: number[]) => [Math.min(...xs), Math.max(...xs)];
+  const unit = ([lo, hi]: number[], v: number) => (hi > lo ? (v - lo) / (hi - lo) : 0.5);
+  const a = span(corpus.map((m) => m.amplitude));
+  const h = span(corpus.map((m) => m.height));
+  const mean = (m: WaveMeasure) => (unit(a, m.amplitude) + unit(h, m.height)) / 2;
+  const overall = span(corpus.map(mean));
+  return (m) => Math.round(Math.min(1, Math.max(0, unit(overall, mean(m)))) * 1e4) / 1e4;
+}

@@ -1,0 +1,80 @@
+/**
+ * Parses an FBX or glTF/GLB file's bytes with three.js's own loaders, in Node as in the browser.
+ * Textures are never needed to import motion, so every image goes to a placeholder loader: in
+ * Node there is no DOM to decode them, and in the browser it saves the work.
+ */
+import { LoadingManager, Texture, type AnimationClip, type Object3D } from 'three';
+import { FBXLoader } from 'three/examples/jsm/loaders/FBXLoader.js';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { ImportError, checkBinaryFbx, sniffFormat, type FileKind } from './fbxCheck.ts';
+
+export interface LoadedFile {
+  kind: FileKind;
+  root: Object3D;
+  animations: AnimationClip[];
+}
+
+class PlaceholderTextureLoader {
+  path = '';
+  crossOrigin = 'anonymous';
+  setPath(path: string): this {
+    this.path = path;
+    return this;
+  }
+  setCrossOrigin(): this {
+    return this;
+  }
+  load(): Texture {
+    return new Texture();
+  }
+  loadAsync(): Promise<Texture> {
+    return Promise.resolve(new Texture());
+  }
+}
+
+function textureFreeManager(): LoadingManager {
+  const manager = new LoadingManager();
+  // getHandler() is asked with the image's extension (FBX) or URL (glTF); match them all.
+  manager.addHandler(/.*/, new PlaceholderTextureLoader() as never);
+  return manager;
+}
+
+function asArrayBuffer(bytes: Uint8Array): ArrayBuffer {
+  return bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer;
+}
+
+/** Parses the file; a file the loaders cannot read becomes an ImportError naming why. */
+export async function loadAnimatedFile(bytes: Uint8Array): Promise<LoadedFile> {
+  const kind = sniffFormat(bytes);
+  if (kind === 'fbx-binary') checkBinaryFbx(bytes);
+  const silenced = silenceLoaderWarnings();
+  try {
+    if (kind === 'glb' || kind === 'gltf') {
+      const gltf = await new GLTFLoader(textureFreeManager()).parseAsync(asArrayBuffer(bytes), '');
+      return { kind, root: gltf.scene, animations: gltf.animations };
+    }
+    const root = new FBXLoader(textureFreeManager()).parse(asArrayBuffer(bytes), '');
+    return { kind, root, animations: root.animations };
+  } catch (e) {
+    if (e instanceof ImportError) throw e;
+    const what = kind === 'glb' || kind === 'gltf' ? 'glTF' : 'FBX';
+    throw new ImportError(
+      `unreadable ${what} (the three.js loader failed: ${(e as Error).message})`,
+    );
+  } finally {
+    silenced.restore();
+  }
+}
+
+/**
+ * FBXLoader warns on the console about things that do not matter for motion (skin weights,
+ * unsupported material properties); keep them, but out of the import report's way.
+ */
+export function silenceLoaderWarnings(): { restore(): void; messages: string[] } {
+  const original = console.warn;
+  const messages: string[] = [];
+  console.warn = (...args: unknown[]) => {
+    messages.push(args.map(String).join(' '));
+  };
+  return { messages, restore: () => (console.warn = original) };
+}
