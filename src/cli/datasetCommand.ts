@@ -1,14 +1,58 @@
+import { spawnSync } from 'node:child_process';
+import { existsSync } from 'node:fs';
 import { parseArgs } from 'node:util';
-import { proceduralDataset, summarize } from '../data/dataset.ts';
+import { proceduralDataset, summarize, type Dataset } from '../data/dataset.ts';
+import { importedDataset } from '../data/importedDataset.ts';
 import { writeDataset } from '../data/writeDataset.ts';
+import { typeFromFolder } from '../import/importFile.ts';
+import { importBatch, type Rejection, type SourceFile } from '../import/importBatch.ts';
+import { listMotionFiles, readSource } from '../import/sourceFiles.ts';
 import { canonicalRig, shoulderRestPosition } from '../rig/index.ts';
 import { UsageError } from './errors.ts';
 
 export const datasetUsage =
-  'rlanimate dataset --source procedural --out data/NAME [--seed N] [--force]';
+  'rlanimate dataset --source procedural|DIR --out data/NAME [--seed N] [--force] [--no-contact-sheet]';
 
-/** Builds the paper's protocol from the procedural generator and prints its summary. */
-export function datasetCommand(argv: string[]): string {
+const PYTHON = process.env.RLANIMATE_PYTHON ?? '.venv/bin/python';
+
+/** Imports DIR's point/ and wave/ folders (any depth); other files are listed as skipped. */
+async function fromFolder(dir: string, seed: number) {
+  if (!existsSync(dir))
+    throw new UsageError(`--source ${dir}: no such folder (or use 'procedural')`);
+  const sources: SourceFile[] = [];
+  const skipped: Rejection[] = [];
+  for (const path of listMotionFiles([dir])) {
+    if (!typeFromFolder(path)) {
+      skipped.push({ file: path, reason: 'not in a point/ or wave/ folder' });
+      continue;
+    }
+    const s = readSource(path);
+    if ('error' in s) skipped.push({ file: path, reason: s.error });
+    else sources.push(s);
+  }
+  const rig = canonicalRig;
+  const batch = await importBatch(rig, sources);
+  try {
+    const { data, report } = importedDataset(rig, batch, seed);
+    return {
+      data,
+      extra: {
+        import: {
+          files: sources.length,
+          imported: batch.imported.length,
+          rejected: batch.rejected,
+          skipped,
+          ...report,
+        },
+      },
+    };
+  } catch (e) {
+    throw new UsageError(`${dir}: ${(e as Error).message}`);
+  }
+}
+
+/** Builds the paper's protocol from the procedural generator or a folder of Mixamo files. */
+export async function datasetCommand(argv: string[]): Promise<string> {
   const { values } = parseArgs({
     args: argv,
     options: {
@@ -16,30 +60,45 @@ export function datasetCommand(argv: string[]): string {
       out: { type: 'string' },
       seed: { type: 'string', default: '1' },
       force: { type: 'boolean', default: false },
+      'no-contact-sheet': { type: 'boolean', default: false },
     },
     strict: true,
   });
   if (!values.source || !values.out) throw new UsageError(`usage: ${datasetUsage}`);
-  if (values.source !== 'procedural')
-    throw new UsageError(
-      `--source ${values.source}: only 'procedural' is available so far (importing Mixamo folders is not built yet)`,
-    );
   const seed = Number(values.seed);
   if (!Number.isInteger(seed) || seed < 0)
     throw new UsageError(`--seed must be a non-negative integer, not '${values.seed}'`);
   const rig = canonicalRig;
-  const data = proceduralDataset(rig, seed);
-  const summary = summarize(rig, data, (arm) => shoulderRestPosition(rig, arm));
+  let data: Dataset;
+  let extra = {};
+  if (values.source === 'procedural') data = proceduralDataset(rig, seed);
+  else ({ data, extra } = await fromFolder(values.source, seed));
+  const summary = { ...summarize(rig, data, (arm) => shoulderRestPosition(rig, arm)), ...extra };
   try {
     writeDataset(
       values.out,
       data,
-      { source: 'procedural', seed, rigSha256: rig.sha256 },
+      { source: values.source, seed, rigSha256: rig.sha256 },
       summary,
       values.force,
     );
   } catch (e) {
     throw new UsageError((e as Error).message);
   }
-  return JSON.stringify({ out: values.out, ...summary });
+  // The contact sheets are drawn by the Python side (matplotlib), when its environment is there.
+  let contactSheet: string[] | string =
+    `not drawn (run: ${PYTHON} -m rlanimate.contact_sheet ${values.out})`;
+  if (!values['no-contact-sheet'] && existsSync(PYTHON)) {
+    contactSheet = ['train', 'test'].map((split) => {
+      const r = spawnSync(
+        PYTHON,
+        ['-m', 'rlanimate.contact_sheet', values.out!, '--split', split],
+        {
+          encoding: 'utf8',
+        },
+      );
+      return r.status === 0 ? r.stdout.trim() : `failed: ${r.stderr.trim().split('\n').pop()}`;
+    });
+  }
+  return JSON.stringify({ out: values.out, contactSheet, ...summary });
 }

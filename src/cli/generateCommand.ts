@@ -4,13 +4,14 @@ import { AgentPool } from '../agent/pool.ts';
 import { directoryReader } from '../agent/nodeReader.ts';
 import { makeClip } from '../data/clip.ts';
 import { toBvh } from '../export/bvh.ts';
+import { gestureToGlb } from '../export/gltf.ts';
 import { canonicalRig } from '../rig/index.ts';
 import type { Arm } from '../rig/objective.ts';
 import { UsageError } from './errors.ts';
 import { parseVector3 } from './readJson.ts';
 
 export const generateUsage =
-  'rlanimate generate --type point|wave [--target=x,y,z] [--arm left|right] [--exaggeration e] [--frames n] [--models DIR] --out FILE.json|FILE.bvh';
+  'rlanimate generate --type point|wave [--target=x,y,z] [--arm left|right] [--exaggeration e] [--frames n] [--models DIR] --out FILE.json|FILE.glb|FILE.bvh';
 
 /** Portrays one gesture with the agent and writes it as a clip (JSON) or as BVH. */
 export async function generateCommand(argv: string[]): Promise<string> {
@@ -29,15 +30,10 @@ export async function generateCommand(argv: string[]): Promise<string> {
   });
   if (!values.out || (values.type !== 'point' && values.type !== 'wave'))
     throw new UsageError(`usage: ${generateUsage}`);
-  const format = values.out.toLowerCase().endsWith('.bvh')
-    ? 'bvh'
-    : values.out.toLowerCase().endsWith('.json')
-      ? 'json'
-      : null;
-  if (!format)
-    throw new UsageError(
-      `--out ${values.out}: write .json (a clip) or .bvh; glTF output is not built yet`,
-    );
+  const extension = /\.(json|bvh|glb)$/i.exec(values.out)?.[1].toLowerCase();
+  if (!extension)
+    throw new UsageError(`--out ${values.out}: write .json (a clip), .glb (glTF binary) or .bvh`);
+  const format = extension as 'json' | 'bvh' | 'glb';
   if (values.arm !== undefined && values.arm !== 'left' && values.arm !== 'right')
     throw new UsageError(`--arm must be left or right, not '${values.arm}'`);
   const frames = values.frames === undefined ? undefined : Number(values.frames);
@@ -89,15 +85,17 @@ export async function generateCommand(argv: string[]): Promise<string> {
           frames: poses.length,
         };
   const text =
-    format === 'bvh'
-      ? toBvh(rig, poses)
-      : JSON.stringify(
-          makeClip(rig, `generated-${gesture.type}`, poses, label, {
-            source: `rlanimate generate (${values.models})`,
-            sha256: null,
-            importer: 'agent',
-          }),
-        );
+    format === 'glb'
+      ? new Uint8Array(await gestureToGlb(rig, poses, `rlanimate-${gesture.type}`))
+      : format === 'bvh'
+        ? toBvh(rig, poses)
+        : JSON.stringify(
+            makeClip(rig, `generated-${gesture.type}`, poses, label, {
+              source: `rlanimate generate (${values.models})`,
+              sha256: null,
+              importer: 'agent',
+            }),
+          );
   const tmp = `${values.out}.tmp`;
   writeFileSync(tmp, text);
   renameSync(tmp, values.out);

@@ -4,16 +4,24 @@ import { benchCommand, benchUsage } from './benchCommand.ts';
 import { datasetCommand, datasetUsage } from './datasetCommand.ts';
 import { evalCommand, evalUsage } from './evalCommand.ts';
 import { fkCommand, fkUsage } from './fkCommand.ts';
+import { fuzzCommand, fuzzUsage } from './fuzzCommand.ts';
 import { generateCommand, generateUsage } from './generateCommand.ts';
+import { importCommand, importUsage } from './importCommand.ts';
 import { metricsCommand, metricsUsage } from './metricsCommand.ts';
+import { isCommandResult, type CommandResult } from './result.ts';
 
-const commands: Record<string, (argv: string[]) => string | Promise<string>> = {
+const commands: Record<
+  string,
+  (argv: string[]) => string | CommandResult | Promise<string | CommandResult>
+> = {
   metrics: metricsCommand,
   fk: fkCommand,
   dataset: datasetCommand,
   eval: evalCommand,
   bench: benchCommand,
   generate: generateCommand,
+  import: importCommand,
+  fuzz: fuzzCommand,
 };
 
 const usage = [
@@ -24,6 +32,8 @@ const usage = [
   `  ${evalUsage}`,
   `  ${benchUsage}`,
   `  ${generateUsage}`,
+  `  ${importUsage}`,
+  `  ${fuzzUsage}`,
 ].join('\n');
 
 /** Runs one command; returns the exit code. */
@@ -43,7 +53,12 @@ export async function run(
     return 2;
   }
   try {
-    out.write((await command(rest)) + '\n');
+    const result = await command(rest);
+    if (isCommandResult(result)) {
+      out.write(result.output + '\n');
+      return result.code;
+    }
+    out.write(result + '\n');
     return 0;
   } catch (e) {
     // parseArgs reports unknown or malformed options with ERR_PARSE_ARGS_* codes.

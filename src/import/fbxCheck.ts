@@ -4,7 +4,11 @@
  * inside (or allocate gigabytes); walking the node records first turns those cases into one
  * message that says what is wrong and where. The layout is the one FBXLoader's BinaryParser reads.
  */
-export class ImportError extends Error {}
+import { unzlibSync } from 'three/examples/jsm/libs/fflate.module.js';
+
+export class ImportError extends Error {
+  override name = 'ImportError';
+}
 
 const MAGIC = 'Kaydara FBX Binary  \0';
 const HEADER_SIZE = 27;
@@ -33,6 +37,38 @@ export function fbxVersion(bytes: Uint8Array): number {
     throw new ImportError(`truncated FBX header (${bytes.length} bytes)`);
   const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
   return view.getUint32(23, true);
+}
+
+// Animation values beyond this (degrees, centimetres) are corruption, and FBXLoader would
+// subdivide a rotation key span of that size into spans of 180 degrees without end.
+const MAX_KEY_VALUE = 1e6;
+
+function checkKeyValues(
+  data: Uint8Array,
+  encoding: number,
+  length: number,
+  type: string,
+  at: number,
+): void {
+  let raw = data;
+  if (encoding === 1) {
+    try {
+      raw = unzlibSync(data);
+    } catch {
+      throw new ImportError(`corrupt FBX: the compressed key values at byte ${at} do not inflate`);
+    }
+  }
+  const size = ELEMENT_SIZE[type];
+  if (raw.length !== length * size)
+    throw new ImportError(
+      `corrupt FBX: the key values at byte ${at} hold ${raw.length} bytes, not ${length * size}`,
+    );
+  const view = new DataView(raw.buffer, raw.byteOffset, raw.byteLength);
+  for (let k = 0; k < length; k++) {
+    const v = size === 4 ? view.getFloat32(k * 4, true) : view.getFloat64(k * 8, true);
+    if (!(Math.abs(v) <= MAX_KEY_VALUE))
+      throw new ImportError(`corrupt FBX: an animation key value at byte ${at} is ${v}`);
+  }
 }
 
 /** Throws an ImportError naming the first structural problem of a binary FBX file. */
@@ -92,6 +128,8 @@ export function checkBinaryFbx(bytes: Uint8Array): number {
           throw new ImportError(
             `corrupt FBX: array of ${node} at byte ${at} claims ${length} elements`,
           );
+        if (node === 'KeyValueFloat' && (type === 'f' || type === 'd'))
+          checkKeyValues(bytes.subarray(at + 12, at + 12 + stored), encoding, length, type, at);
         at += 12 + stored;
       } else
         throw new ImportError(
@@ -106,7 +144,7 @@ export function checkBinaryFbx(bytes: Uint8Array): number {
   };
 
   // Returns the offset after the node, or -1 for the null record that closes a list.
-  const node = (at: number, limit: number, depth: number): number => {
+  const node = (at: number, limit: number, depth: number, names?: Set<string>): number => {
     if (depth > MAX_DEPTH)
       throw new ImportError(`corrupt FBX: nodes nested deeper than ${MAX_DEPTH} at byte ${at}`);
     need(at, 3 * w + 1, 'a node record');
@@ -121,7 +159,10 @@ export function checkBinaryFbx(bytes: Uint8Array): number {
       );
     const nameAt = at + 3 * w + 1;
     need(nameAt, nameLength, 'a node name');
-    const name = new TextDecoder('latin1').decode(bytes.subarray(nameAt, nameAt + nameLength));
+    const raw = new TextDecoder('latin1').decode(bytes.subarray(nameAt, nameAt + nameLength));
+    // A corrupt name is shown as its position only.
+    const name = /^[A-Za-z0-9_ ]{1,40}$/.test(raw) ? raw : '';
+    names?.add(name);
     const propsAt = nameAt + nameLength;
     if (propsAt + listLength > end)
       throw new ImportError(
@@ -144,10 +185,15 @@ export function checkBinaryFbx(bytes: Uint8Array): number {
   const endOfContent = (offset: number): boolean =>
     size % 16 === 0 ? ((offset + 160 + 16) & ~0xf) >= size : offset + 160 + 16 >= size;
   let at = HEADER_SIZE;
+  const sections = new Set<string>();
   while (!endOfContent(at)) {
-    const next = node(at, size, 0);
+    const next = node(at, size, 0, sections);
     at = next < 0 ? at + nullSize : next;
   }
+  // A file cut short passes the walk above; its last sections are gone.
+  for (const needed of ['Objects', 'Connections'])
+    if (!sections.has(needed))
+      throw new ImportError(`truncated FBX: no ${needed} section in its ${size} bytes`);
   if (nodes === 0) throw new ImportError('the FBX file holds no nodes');
   return version;
 }

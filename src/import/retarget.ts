@@ -159,6 +159,9 @@ export function mainAnimation(clips: AnimationClip[], match: SkeletonMatch): Ani
   return best;
 }
 
+/** Longer animations are refused: no gesture lasts this long, and a corrupt key time can. */
+export const MAX_DURATION_S = 120;
+
 /** Samples `clip` at the rig's frame rate from 0 to its duration, inclusive. */
 export function sampleAnimation(
   rig: Rig,
@@ -166,6 +169,10 @@ export function sampleAnimation(
   match: SkeletonMatch,
   clip: AnimationClip,
 ): Float64Array[] {
+  if (!(clip.duration <= MAX_DURATION_S))
+    throw new ImportError(
+      `the animation '${clip.name}' lasts ${clip.duration.toPrecision(3)} s; a gesture takes well under ${MAX_DURATION_S} s (corrupt key times?)`,
+    );
   const retarget = createRetargeter(rig, root, match);
   const mixer = new AnimationMixer(root);
   const action = mixer.clipAction(clip);

@@ -54,33 +54,32 @@ def draw(ax, rig: Rig, pos: torch.Tensor, view: str, target=None) -> None:
         if p < 0 or not any(k in rig.joints[j] for k in DRAWN):
             continue
         colour = "tab:blue" if "Left" in rig.joints[j] else "tab:red" if "Right" in rig.joints[j] else "0.3"
+        # Front: the viewer faces the character (it looks along +Z), so its left (+X) is on the
+        # viewer's right. Side: seen from its right, forward (+Z) to the right.
         ax.plot(
-            [
-                -pos[p, axis] if view == "front" else pos[p, axis],
-                -pos[j, axis] if view == "front" else pos[j, axis],
-            ],
+            [pos[p, axis], pos[j, axis]],
             [pos[p, 1], pos[j, 1]],
             color=colour,
             lw=1.2,
         )
     if target is not None:
         t = torch.tensor(target)
-        x = -t[axis] if view == "front" else t[axis]
-        ax.plot([float(x)], [float(t[1])], marker="*", color="tab:green", ms=8)
+        ax.plot([float(t[axis])], [float(t[1])], marker="*", color="tab:green", ms=8)
     ax.set_xlim(-1.2, 1.2)
     ax.set_ylim(-1.0, 1.3)
     ax.set_aspect("equal")
     ax.axis("off")
 
 
-def contact_sheet(root: Path, out: Path, limit: int = 12) -> Path:
+def contact_sheet(root: Path, out: Path, limit: int = 12, split: str = "train") -> Path:
     rig = load_rig()
     data = load_dataset(root, rig)
-    clips = (
-        (data.train[: limit // 2] + data.train[50 : 50 + limit // 2])
-        if len(data.train) > 50
-        else data.train[:limit]
-    )
+    if split == "test":
+        clips = data.test[:limit]
+    elif len(data.train) > 50:
+        clips = data.train[: limit // 2] + data.train[50 : 50 + limit // 2]
+    else:
+        clips = data.train[:limit]
     fig, axes = plt.subplots(len(clips), 4, figsize=(8, 2.2 * len(clips)))
     for row, clip in zip(axes, clips, strict=True):
         pos = fk(clip.rotations, rig.offsets, rig.parents).positions
@@ -105,7 +104,9 @@ def contact_sheet(root: Path, out: Path, limit: int = 12) -> Path:
         )
         row[0].text(0, -1.1, label, fontsize=6, ha="center")
     fig.suptitle(
-        f"{root.name}: key poses (front view as the viewer sees the character; blue = left)", fontsize=8
+        f"{root.name} ({split}): key poses (front: facing the character, its left in blue on the right;"
+        " side: facing forward to the right)",
+        fontsize=8,
     )
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -121,8 +122,10 @@ def main() -> None:
     parser.add_argument("dataset", type=Path)
     parser.add_argument("--out", type=Path)
     parser.add_argument("--limit", type=int, default=12)
+    parser.add_argument("--split", choices=("train", "test"), default="train")
     args = parser.parse_args()
-    print(contact_sheet(args.dataset, args.out or args.dataset / "contact-sheet.png", args.limit))
+    name = "contact-sheet.png" if args.split == "train" else f"contact-sheet-{args.split}.png"
+    print(contact_sheet(args.dataset, args.out or args.dataset / name, args.limit, args.split))
 
 
 if __name__ == "__main__":
