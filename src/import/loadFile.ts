@@ -71,10 +71,17 @@ export async function loadAnimatedFile(bytes: Uint8Array): Promise<LoadedFile> {
  * unsupported material properties); keep them, but out of the import report's way.
  */
 export function silenceLoaderWarnings(): { restore(): void; messages: string[] } {
-  const original = console.warn;
+  // Corrupt files also make three.js log errors (with whole objects) it then recovers from.
+  const { warn, error } = console;
   const messages: string[] = [];
-  console.warn = (...args: unknown[]) => {
-    messages.push(args.map(String).join(' '));
+  console.warn = console.error = (...args: unknown[]) => {
+    messages.push(args.map(String).join(' ').slice(0, 200));
   };
-  return { messages, restore: () => (console.warn = original) };
+  return {
+    messages,
+    restore: () => {
+      console.warn = warn;
+      console.error = error;
+    },
+  };
 }
