@@ -280,6 +280,8 @@ async function main(): Promise<void> {
   try {
     pool = await AgentPool.load(urlReader(params.get('models') ?? './models/'), rig, {
       size: MAX_CHARACTERS,
+      // ?aim=learned shows the models' own pointing, without the last-degrees IK correction.
+      aimCorrection: params.get('aim') !== 'learned',
     });
     pool.agents.forEach((a, i) => a.onEnd((e) => onGestureEnd(i, e)));
     const m = pool.manifest;

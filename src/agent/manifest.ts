@@ -17,6 +17,8 @@ export interface ModelEntry {
   outputs: TensorSpec[];
 }
 
+import type { HandShapesFile } from './handShape.ts';
+
 export type ModelName = 'portrayal' | 'behaviour' | 'animation';
 export const MODEL_NAMES: ModelName[] = ['portrayal', 'behaviour', 'animation'];
 
@@ -40,6 +42,8 @@ export interface AgentManifest {
   models: Record<ModelName, ModelEntry>;
   training: { meanFrames?: { point?: number; wave?: number }; [key: string]: unknown };
   evaluation: Record<string, unknown>;
+  /** Mean finger poses per behaviour and arm (optional: older manifests have none). */
+  handShapes?: HandShapesFile;
 }
 
 export class ManifestError extends Error {

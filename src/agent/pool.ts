@@ -15,6 +15,8 @@ import type { Rig } from '../rig/rig.ts';
 import { encodeAction } from '../rig/codec.ts';
 import { loadModels, type AgentModels, type ModelReader } from './sessions.ts';
 import { Sampler } from './sampling.ts';
+import { AimCorrector } from './aimCorrection.ts';
+import { applyHandShape, parseHandShapes, type HandShapes } from './handShape.ts';
 
 export interface PointOptions {
   target: ArrayLike<number>;
@@ -40,6 +42,11 @@ export interface PoolOptions {
   size?: number;
   /** Draw z noise and Beta samples from this seed; without it the agent is deterministic (means). */
   sampleSeed?: number;
+  /**
+   * Turn a pointing arm the last few degrees onto its target (agent/aimCorrection.ts). Off by
+   * default, so poses and metrics are the models' own; the demo turns it on.
+   */
+  aimCorrection?: boolean;
 }
 
 interface Active {
@@ -163,6 +170,10 @@ export class AgentPool {
   private readonly action = new Float64Array(45);
   private readonly scratch;
   private readonly sampler: Sampler | null;
+  private readonly handShapes: HandShapes | null;
+  private readonly aim: AimCorrector | null;
+  /** The learned pose's description, which a single-state agent feeds back. */
+  private readonly learned = new Float64Array(42);
 
   private constructor(
     readonly rig: Rig,
@@ -200,6 +211,8 @@ export class AgentPool {
     this.neutralDescription = Float32Array.from(describeLocalPose(rig, rig.neutral));
     this.scratch = createPoseBuffers(rig.joints.length);
     this.sampler = options.sampleSeed === undefined ? null : new Sampler(options.sampleSeed);
+    this.handShapes = m.handShapes ? parseHandShapes(rig, m.handShapes) : null;
+    this.aim = options.aimCorrection ? new AimCorrector(rig) : null;
     const mean = m.training.meanFrames ?? {};
     this.defaultFrames = {
       point: Math.round(mean.point ?? 75),
@@ -289,9 +302,28 @@ export class AgentPool {
         this.buf.action_prev[i * 45 + k] = v;
       }
       poseFromAction(this.rig, this.codec, this.action, agent.pose);
-      describeLocalPose(this.rig, agent.pose, agent.description, this.scratch);
+      describeLocalPose(this.rig, agent.pose, this.learned, this.scratch);
       if (this.manifest.posteriorInput === 'previous-real-description')
-        this.buf.description.set(agent.description, i * 42);
+        this.buf.description.set(this.learned, i * 42);
+      // Presentation layers: the fingers (outside the action and the description) and the
+      // optional aim correction; the models never see them.
+      const a = agent.active;
+      if (this.handShapes && a)
+        applyHandShape(
+          this.handShapes,
+          this.rig,
+          a.gesture.type,
+          a.gesture.arm,
+          a.t / a.frames,
+          agent.pose,
+        );
+      if (
+        this.aim &&
+        a?.gesture.type === 'point' &&
+        this.aim.apply(agent.pose, a.gesture.arm, a.gesture.target) > 0
+      )
+        describeLocalPose(this.rig, agent.pose, agent.description, this.scratch);
+      else agent.description.set(this.learned);
     }
     for (const t of [b.h, b.g, b.z, beta.alpha, beta.beta]) t.dispose();
   }

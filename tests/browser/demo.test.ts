@@ -64,7 +64,7 @@ describe.skipIf(!mustRun && (!existsSync(CHROMIUM) || !built))('demo in Chromium
     expect(errors).toEqual([]);
   });
 
-  it('a click makes the character point at the clicked spot (index finger within 20 degrees)', async () => {
+  it('a click makes the character point at the clicked spot (within 10 degrees)', async () => {
     // Watch the index finger, read from the scene's bones, on every frame of the gesture.
     await page.evaluate(() => {
       const demo = (window as any).rlanimateDemo;
@@ -81,9 +81,10 @@ describe.skipIf(!mustRun && (!existsSync(CHROMIUM) || !built))('demo in Chromium
         const arm = demo.agent.agents[0].active?.gesture.arm;
         if (marker?.visible && arm) {
           const side = arm === 'left' ? 'Left' : 'Right';
+          // The metrics' pointing ray: wrist to index base (metrics.pointingErrorDeg).
+          const wrist = bone(`${side}Hand`).getWorldPosition(marker.position.clone());
           const base = bone(`${side}HandIndex1`).getWorldPosition(marker.position.clone());
-          const tip = bone(`${side}HandIndex2`).getWorldPosition(marker.position.clone());
-          const finger = tip.sub(base).normalize();
+          const finger = base.clone().sub(wrist).normalize();
           const toTarget = marker.position.clone().sub(base).normalize();
           w.__fingerAngles.push((Math.acos(Math.min(1, finger.dot(toTarget))) * 180) / Math.PI);
         }
@@ -107,10 +108,9 @@ describe.skipIf(!mustRun && (!existsSync(CHROMIUM) || !built))('demo in Chromium
     );
     const angles: number[] = await page.evaluate(() => (window as any).__fingerAngles);
     expect(angles.length).toBeGreaterThan(10);
-    // At the hold, the finger points its best: that is where it "ends" its reach. The issue asks
-    // for 10 degrees; the shipped agent's median apex error on held-out targets is 12.6 (see
-    // public/models/README.md), so this checks the 20 it does reach until training improves.
-    expect(Math.min(...angles)).toBeLessThan(20);
+    // At the hold, the hand points its best: that is where it "ends" its reach (the demo's aim
+    // correction turns the learned arm the last degrees onto the target).
+    expect(Math.min(...angles)).toBeLessThan(10);
   }, 60_000);
 
   it('a wave moves the chosen wrist and not the other', async () => {

@@ -141,3 +141,55 @@ describe('manifest checks', () => {
     await expect(load(d)).rejects.toThrow(message);
   });
 });
+
+describe('hand shapes', () => {
+  // A manifest with a made-up pointing shape: the left middle finger bent 90 degrees.
+  const withShapes = (edit: (shapes: any) => void) => {
+    const m = JSON.parse(readFileSync(join(dir, 'agent.json'), 'utf8'));
+    const joints = { left: ['LeftHandMiddle1'], right: ['RightHandMiddle1'] };
+    const at = (name: string) =>
+      Array.from(rig.neutral.subarray(rig.index(name) * 4, rig.index(name) * 4 + 4));
+    const bent = [Math.SQRT1_2, 0, 0, -Math.SQRT1_2];
+    m.handShapes = {
+      joints,
+      point: { left: [bent], right: [at('RightHandMiddle1')] },
+      wave: { left: [at('LeftHandMiddle1')], right: [at('RightHandMiddle1')] },
+    };
+    edit(m.handShapes);
+    const read = directoryReader(dir);
+    return async (file: string) =>
+      file === 'agent.json' ? new TextEncoder().encode(JSON.stringify(m)) : read(file);
+  };
+  it('blends the behaviour’s finger pose in by progress: full mid-gesture, neutral at the end', async () => {
+    const pool = await AgentPool.load(
+      withShapes(() => {}),
+      rig,
+    );
+    const agent = pool.agents[0];
+    const j = rig.index('LeftHandMiddle1') * 4;
+    agent.point({ target: [0.8, 0.5, 1.5], arm: 'left', frames: 20 });
+    const seen: number[][] = [];
+    while (agent.busy) {
+      await pool.step();
+      seen.push(Array.from(agent.pose.subarray(j, j + 4)));
+    }
+    expect(seen[9][0]).toBeCloseTo(Math.SQRT1_2, 6); // t/N = 0.5
+    expect(seen[9][3]).toBeCloseTo(-Math.SQRT1_2, 6);
+    expect(seen[19]).toEqual(Array.from(rig.neutral.subarray(j, j + 4))); // t/N = 1
+    expect(Math.abs(seen[2][3])).toBeLessThan(Math.SQRT1_2); // ramping up
+  });
+  it('refuses hand shapes that are not rotations or name unknown joints', async () => {
+    await expect(
+      AgentPool.load(
+        withShapes((s) => (s.point.left = [[0, 0, 0, 0]])),
+        rig,
+      ),
+    ).rejects.toThrow(/handShapes.point.left\[0\] is not a rotation/);
+    await expect(
+      AgentPool.load(
+        withShapes((s) => (s.joints.left = ['LeftHandClaw1'])),
+        rig,
+      ),
+    ).rejects.toThrow(/hand-shape joint 'LeftHandClaw1' is not in the rig/);
+  });
+});

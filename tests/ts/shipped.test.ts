@@ -52,4 +52,25 @@ describe('the shipped agent', () => {
       );
     }
   }, 60_000);
+
+  it('with aim correction, points within 2 degrees at the apex of every held-out point', async () => {
+    const clips = proceduralDataset(rig, manifest.training.datasetSeed ?? 1).test.filter(
+      (c) => c.label.type === 'point',
+    );
+    const run = async (aimCorrection: boolean) => {
+      const pool = await AgentPool.load(directoryReader(models), rig, {
+        size: clips.length,
+        aimCorrection,
+      });
+      return (await evaluateClips(pool, rig, clips)).map((r) => r.pointingErrorDeg!);
+    };
+    const learned = await run(false),
+      corrected = await run(true);
+    console.log(
+      `apex pointing error (deg), learned: ${learned.map((v) => v.toFixed(1)).join(' ')}; corrected: ${corrected.map((v) => v.toFixed(2)).join(' ')}`,
+    );
+    expect(Math.max(...corrected)).toBeLessThan(2);
+    // The correction only turns an arm that already points near the target.
+    expect(Math.max(...learned)).toBeGreaterThan(Math.max(...corrected));
+  }, 60_000);
 });

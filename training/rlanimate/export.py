@@ -20,9 +20,11 @@ import numpy as np
 import torch
 from torch import nn
 
+from .clips import ClipError, load_dataset
 from .codec import ActionCodec
 from .config import TrainConfig
 from .environment import FKEnvironment
+from .hand_shapes import hand_shapes
 from .models import ACTION_SIZE, DESCRIPTION_SIZE, OBJECTIVE_SIZE, Agent, BehaviourState
 from .rig import Rig
 
@@ -269,6 +271,7 @@ def export(
     training: dict,
     evaluation: dict,
     fixture: Path | None = None,
+    hand_shapes: dict | None = None,
 ) -> dict:
     if config.variant == "single-dynamics":
         raise ValueError(
@@ -287,6 +290,8 @@ def export(
     if diff > 1e-4:
         raise ValueError(f"onnxruntime and torch disagree by {diff:.2e} over 100 steps (limit 1e-4)")
     data = manifest(agent, rig, codec, config, out, training, {**evaluation, "parityMaxAbsDiff": diff})
+    if hand_shapes is not None:
+        data["handShapes"] = hand_shapes
     if fixture is not None:
         fixture.parent.mkdir(parents=True, exist_ok=True)
         _atomic_write(
@@ -368,17 +373,26 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--metrics", type=Path, help="an evaluation report's metrics.json to record in the manifest"
     )
+    p.add_argument(
+        "--data",
+        type=Path,
+        help="the training dataset, for the hand shapes (default: the one the run recorded)",
+    )
     args = p.parse_args(argv)
     try:
         state = load_checkpoint(args.run / CHECKPOINT)
         agent, rig, codec, config, training = prepare_from_checkpoint(state, args.run)
+        data_dir = args.data or (Path(training["data"]) if training.get("data") else None)
+        if data_dir is None:
+            raise ValueError("the run records no dataset; pass --data for the hand shapes")
+        shapes = hand_shapes(load_dataset(data_dir, rig), rig)
         evaluation = (
             _evaluation_from_report(args.metrics, args.run)
             if args.metrics
             else {"history": state["history"]["scores"][-1:]}
         )
-        data = export(agent, rig, codec, config, args.out, training, evaluation, args.fixture)
-    except (ValueError, OSError) as e:
+        data = export(agent, rig, codec, config, args.out, training, evaluation, args.fixture, shapes)
+    except (ValueError, OSError, ClipError) as e:
         print(f"rlanimate.export: {e}", file=sys.stderr)
         return 2
     print(json.dumps({"out": str(args.out), "parityMaxAbsDiff": data["evaluation"]["parityMaxAbsDiff"]}))

@@ -30,7 +30,7 @@ scene.add(new AmbientLight(0xffffff, 0.6), new DirectionalLight(0xffffff, 1.5));
 const character = createMannequin(canonicalRig); // or any Mixamo character loaded with GLTFLoader/FBXLoader
 scene.add(character);
 
-const pool = await AgentPool.load(urlReader('../models/'), canonicalRig); // RLAnimate
+const pool = await AgentPool.load(urlReader('../models/'), canonicalRig, { aimCorrection: true }); // RLAnimate
 const binding = new MixamoBinding(canonicalRig, character); // RLAnimate
 const agent = pool.agents[0];
 

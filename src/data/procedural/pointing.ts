@@ -49,6 +49,9 @@ export function drawPointingStyle(rng: SeededRandom): PointingStyle {
 }
 
 const SPINE = ['Spine', 'Spine1', 'Spine2'];
+const CURLED_FINGERS = ['Middle', 'Ring', 'Pinky'];
+/** Flexion (rad) of the three segments of a curled finger, base to tip. */
+const FINGER_CURL = [1.3, 1.5, 0.9];
 
 /** The pose at the apex of a left-arm point at `target` (root frame). */
 export function pointingApex(
@@ -81,6 +84,13 @@ export function pointingApex(
     -Math.max(style.elbowBend, elbowFlexForReach(rig, reach - 0.3)),
     0,
   ]);
+  // The pointing hand: middle, ring and little fingers curl towards the palm, the index stays
+  // straight (about -Z curls a left finger in the rig's frames).
+  for (const finger of CURLED_FINGERS)
+    FINGER_CURL.forEach((angle, k) =>
+      setDelta(rig, pose, rig.index(`LeftHand${finger}${k + 1}`), [0, 0, -angle]),
+    );
+  setDelta(rig, pose, rig.index('LeftHandThumb2'), [0, 0, -0.35]);
   lookAt(rig, pose, target, style.headShare);
   const { errorDeg } = aimArm(rig, pose, 'Left', rig.index('LeftArm'), target);
   return { pose, errorDeg };
@@ -134,6 +144,10 @@ function lookAt(rig: Rig, pose: Float64Array, target: ArrayLike<number>, headSha
 const ARM_CHAIN = ['LeftArm', 'LeftForeArm', 'LeftHand', 'LeftHandIndex1'];
 const BODY = ['Spine', 'Spine1', 'Spine2', 'LeftShoulder'];
 const GAZE = ['Neck', 'Head'];
+const HAND = [
+  ...CURLED_FINGERS.flatMap((f) => [1, 2, 3].map((k) => `LeftHand${f}${k}`)),
+  'LeftHandThumb2',
+];
 
 /** The frames [J * 4] of a left-arm point at `target`, at the rig's frame rate. */
 export function pointingFrames(
@@ -157,7 +171,8 @@ export function pointingFrames(
   const idx = (names: string[]) => names.map((x) => rig.index(x));
   const arm = idx(ARM_CHAIN),
     body = idx(BODY),
-    gaze = idx(GAZE);
+    gaze = idx(GAZE),
+    hand = idx(HAND);
   const forearm = rig.index('LeftForeArm');
   const frames: Float64Array[] = [];
   for (let f = 0; f < total; f++) {
@@ -179,6 +194,7 @@ export function pointingFrames(
     blendPoses(rest, apex, armS, pose, arm);
     blendPoses(rest, apex, bodyS, pose, body);
     blendPoses(rest, apex, gazeS, pose, gaze);
+    blendPoses(rest, apex, Math.min(1, Math.max(0, armS)), pose, hand);
     // The elbow folds in transit, out and back.
     const fold = style.transitFlex * (bump(Math.sqrt(out(t))) + bump(ret(t) ** 2));
     rotateLocal(pose, forearm, [0, -fold, 0]);

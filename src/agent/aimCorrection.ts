@@ -1,0 +1,61 @@
+/**
+ * Aim correction, a presentation layer over the learned pose: once the learned arm already
+ * points near the target (within AIM_FULL_DEG), the upper arm is turned the rest of the way by
+ * IK (rig/aim.ts); beyond AIM_NONE_DEG (reaching out, returning) nothing changes, and in
+ * between the correction fades. Stateless per frame, so it cannot drift, and it leaves the
+ * agent's recurrent state alone: the models still see their own actions.
+ */
+import { aimArm } from '../rig/aim.ts';
+import { createPoseBuffers, fkRig, type PoseBuffers } from '../rig/fk.ts';
+import type { Arm } from '../rig/objective.ts';
+import { exp, inv, log, mul, normalize } from '../rig/quat.ts';
+import type { Rig } from '../rig/rig.ts';
+
+export const AIM_FULL_DEG = 20;
+export const AIM_NONE_DEG = 45;
+
+const smoothstep = (x: number) => (x <= 0 ? 0 : x >= 1 ? 1 : x * x * (3 - 2 * x));
+
+export class AimCorrector {
+  private readonly aimed: Float64Array;
+  private readonly buffers: PoseBuffers;
+  private readonly d = new Float64Array(4);
+  private readonly v = new Float64Array(3);
+
+  constructor(private readonly rig: Rig) {
+    this.aimed = new Float64Array(rig.joints.length * 4);
+    this.buffers = createPoseBuffers(rig.joints.length);
+  }
+
+  /** Angle (degrees) between the hand's ray (wrist to index base) and the index-to-target line. */
+  errorDeg(pose: Float64Array, arm: Arm, target: ArrayLike<number>): number {
+    const side = arm === 'left' ? 'Left' : 'Right';
+    const p = fkRig(this.rig, pose, this.buffers).positions;
+    const w = this.rig.index(`${side}Hand`) * 3,
+      i = this.rig.index(`${side}HandIndex1`) * 3;
+    const h = [p[i] - p[w], p[i + 1] - p[w + 1], p[i + 2] - p[w + 2]];
+    const t = [target[0] - p[i], target[1] - p[i + 1], target[2] - p[i + 2]];
+    const cos = (h[0] * t[0] + h[1] * t[1] + h[2] * t[2]) / (Math.hypot(...h) * Math.hypot(...t));
+    return (Math.acos(Math.min(1, Math.max(-1, cos))) * 180) / Math.PI;
+  }
+
+  /** Corrects `pose` in place; returns the weight applied (0 = untouched, 1 = fully aimed). */
+  apply(pose: Float64Array, arm: Arm, target: ArrayLike<number>): number {
+    const weight = smoothstep(
+      (AIM_NONE_DEG - this.errorDeg(pose, arm, target)) / (AIM_NONE_DEG - AIM_FULL_DEG),
+    );
+    if (weight === 0) return 0;
+    const joint = this.rig.pointingArm[arm];
+    this.aimed.set(pose);
+    aimArm(this.rig, this.aimed, arm === 'left' ? 'Left' : 'Right', joint, target, 12, 0.1);
+    // pose[joint] *= (pose[joint]^-1 aimed[joint])^weight
+    inv(this.d, 0, pose, joint * 4);
+    mul(this.d, 0, this.d, 0, this.aimed, joint * 4);
+    log(this.v, 0, this.d, 0);
+    for (let c = 0; c < 3; c++) this.v[c] *= weight;
+    exp(this.d, 0, this.v, 0);
+    mul(pose, joint * 4, pose, joint * 4, this.d, 0);
+    normalize(pose, joint * 4, pose, joint * 4);
+    return weight;
+  }
+}
