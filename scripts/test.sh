@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs every check: lint (eslint, prettier, ruff), type-check, pytest and vitest; then prints
+# Runs every check: lint (eslint, prettier, ruff), type-check, pytest, the demo and library
+# builds and vitest; then prints
 # both runners' counts. Needs scripts/setup.sh to have run.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -19,6 +20,7 @@ step "tsc" npx tsc --noEmit
 step "pytest" .venv/bin/python -m pytest -c training/pyproject.toml -p no:cacheprovider \
   --junit-xml=test-results/pytest.xml tests/python
 step "vite build" npx vite build --logLevel warn
+step "library build" npm run --silent build:lib
 step "vitest" npx vitest run --reporter=default --reporter=junit --outputFile.junit=test-results/vitest.xml
 
 printf '\n== counts\n'

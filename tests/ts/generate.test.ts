@@ -1,12 +1,14 @@
-/** `rlanimate generate`: a gesture as a clip or as BVH that three.js's BVHLoader reads back. */
+/** `rlanimate generate`: a gesture as a clip, as GLB (GLTFLoader reads it back) or as BVH (BVHLoader). */
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { AnimationMixer, LoopOnce, Vector3 } from 'three';
 import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { describe, expect, it } from 'vitest';
 import { clipPoses } from '../../src/data/clip.ts';
+import { matchSkeleton, sampleAnimation } from '../../src/import/retarget.ts';
 import { canonicalRig as rig, fkRig } from '../../src/rig/index.ts';
 import { repoRoot } from './helpers.ts';
 
@@ -48,6 +50,39 @@ describe('rlanimate generate', () => {
       }
     }
   });
+  it('writes GLB that GLTFLoader reads back: the mannequin, its skin and the animation', async () => {
+    const args = ['--type', 'wave', '--arm', 'right', '--exaggeration', '0.7', '--frames', '24'];
+    expect(cli(...args, '--out', join(dir, 'w.json')).status).toBe(0);
+    const r = cli(...args, '--out', join(dir, 'w.glb'));
+    expect(r.status, r.stderr).toBe(0);
+    const bytes = readFileSync(join(dir, 'w.glb'));
+    const gltf = await new GLTFLoader().parseAsync(
+      bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength),
+      '',
+    );
+    expect(gltf.animations).toHaveLength(1);
+    let skinned = 0;
+    gltf.scene.traverse(
+      (o) => (skinned += (o as { isSkinnedMesh?: boolean }).isSkinnedMesh ? 1 : 0),
+    );
+    expect(skinned).toBe(1);
+    // Played back, the bones make the generated poses: the binding in reverse (the importer).
+    const poses = clipPoses(rig, JSON.parse(readFileSync(join(dir, 'w.json'), 'utf8')));
+    const match = matchSkeleton(rig, gltf.scene);
+    const frames = sampleAnimation(rig, gltf.scene, match, gltf.animations[0]);
+    expect(frames).toHaveLength(24);
+    for (const t of [0, 12, 23]) {
+      const a = fkRig(rig, poses[t]).positions.slice(),
+        b = fkRig(rig, frames[t]).positions;
+      for (const name of ['RightHand', 'RightHandIndex1', 'LeftHand', 'Head']) {
+        const j = rig.index(name) * 3;
+        expect(
+          Math.hypot(a[j] - b[j], a[j + 1] - b[j + 1], a[j + 2] - b[j + 2]),
+          `${name} @${t}`,
+        ).toBeLessThan(2e-3);
+      }
+    }
+  });
   it.each([
     [['--type', 'point', '--out', join(dir, 'x.json')], /needs --target/],
     [['--type', 'dance', '--out', join(dir, 'x.json')], /usage/],
@@ -55,7 +90,7 @@ describe('rlanimate generate', () => {
       ['--type', 'wave', '--exaggeration', '3', '--out', join(dir, 'x.json')],
       /exaggeration must be a number in \[0, 1\]/,
     ],
-    [['--type', 'wave', '--out', join(dir, 'x.glb')], /glTF output is not built yet/],
+    [['--type', 'wave', '--out', join(dir, 'x.fbx')], /write \.json \(a clip\), \.glb/],
   ])('%j exits 2 with a clear message', (args, message) => {
     const r = cli(...(args as string[]));
     expect(r.status).toBe(2);
