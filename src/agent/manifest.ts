@@ -39,7 +39,8 @@ export interface AgentManifest {
     z: number;
   };
   codec: { joints: string[]; neutral: number[][]; ranges: number[][] };
-  models: Record<ModelName, ModelEntry>;
+  /** The three models, and optionally `step`: all three fused into one graph (one call a frame). */
+  models: Record<ModelName, ModelEntry> & { step?: ModelEntry };
   training: { meanFrames?: { point?: number; wave?: number }; [key: string]: unknown };
   evaluation: Record<string, unknown>;
   /** Mean finger poses per behaviour and arm (optional: older manifests have none). */
@@ -106,6 +107,26 @@ export function checkManifest(value: unknown, rig: Rig): AgentManifest {
         `agent.json: ${name} outputs are [${names(e.outputs)}], expected [${want.outputs.join(',')}]`,
       );
   }
+  if (m.models?.step) {
+    const step = m.models.step;
+    const inputs = EXPECTED.behaviour.inputs.filter(
+      (n) => n !== 'description' || m.posteriorInput !== 'portrayal',
+    );
+    const outputs = [
+      ...(m.posteriorInput === 'portrayal' ? ['description'] : []),
+      ...EXPECTED.behaviour.outputs,
+      ...EXPECTED.animation.outputs,
+    ];
+    const names = (xs: TensorSpec[] | undefined) => (xs ?? []).map((x) => x.name).join(',');
+    if (
+      typeof step.file !== 'string' ||
+      names(step.inputs) !== inputs.join(',') ||
+      names(step.outputs) !== outputs.join(',')
+    )
+      throw new ManifestError(
+        `agent.json: the fused step model must map [${inputs.join(',')}] to [${outputs.join(',')}], not [${names(step.inputs)}] to [${names(step.outputs)}]`,
+      );
+  }
   const declared = tensorSizes(m as AgentManifest);
   for (const [key, size] of [
     ['behaviour.h_prev', s.h],
@@ -125,8 +146,11 @@ export function checkManifest(value: unknown, rig: Rig): AgentManifest {
 /** The feature size the manifest gives each tensor name. */
 export function tensorSizes(m: AgentManifest): Record<string, number> {
   const out: Record<string, number> = {};
-  for (const name of MODEL_NAMES)
-    for (const t of [...m.models[name].inputs, ...m.models[name].outputs])
+  for (const name of [...MODEL_NAMES, 'step'] as const) {
+    const entry = m.models[name];
+    if (!entry) continue;
+    for (const t of [...entry.inputs, ...entry.outputs])
       out[`${name}.${t.name}`] = Number(t.shape[1]);
+  }
   return out;
 }

@@ -47,6 +47,8 @@ export interface PoolOptions {
    * default, so poses and metrics are the models' own; the demo turns it on.
    */
   aimCorrection?: boolean;
+  /** Use the fused step model where the manifest has one (default); false runs the three files. */
+  fused?: boolean;
 }
 
 interface Active {
@@ -165,6 +167,8 @@ export class AgentPool {
     Float32Array
   >;
   private readonly feeds: Record<string, ort.Tensor>;
+  /** The fused step model's inputs (the same tensors), or null to run the three models. */
+  private readonly stepFeeds: Record<string, ort.Tensor> | null;
   private readonly neutralAction: Float32Array;
   private readonly neutralDescription: Float32Array;
   private readonly action = new Float64Array(45);
@@ -206,6 +210,10 @@ export class AgentPool {
         new ort.Tensor('float32', v, [this.n, v.length / this.n]),
       ]),
     );
+    const step = models.step && options.fused !== false ? m.models.step! : null;
+    this.stepFeeds = step
+      ? Object.fromEntries(step.inputs.map((t) => [t.name, this.feeds[t.name]]))
+      : null;
     const neutralAction = encodeAction(this.codec, this.codec.neutral);
     this.neutralAction = Float32Array.from(neutralAction);
     this.neutralDescription = Float32Array.from(describeLocalPose(rig, rig.neutral));
@@ -277,23 +285,38 @@ export class AgentPool {
     return this.buf.action_prev;
   }
 
-  private async runModels(agents: GestureAgent[]): Promise<void> {
+  /** h, g, z, alpha and beta for the batch: one fused call, or the three models in turn. */
+  private async infer(): Promise<Record<'h' | 'g' | 'z' | 'alpha' | 'beta', ort.Tensor>> {
     const s = this.models.sessions;
-    if (this.manifest.posteriorInput === 'portrayal') {
+    const portrayal = this.manifest.posteriorInput === 'portrayal';
+    if (this.stepFeeds) {
+      const out = await this.models.step!.run(this.stepFeeds);
+      if (portrayal) {
+        this.buf.description.set(out.description.data as Float32Array);
+        out.description.dispose();
+      }
+      return out as Record<'h' | 'g' | 'z' | 'alpha' | 'beta', ort.Tensor>;
+    }
+    if (portrayal) {
       const out = await s.portrayal.run({ objective: this.feeds.objective });
       this.buf.description.set(out.description.data as Float32Array);
       out.description.dispose();
     }
     const b = await s.behaviour.run(this.feeds);
-    const beta = await s.animation.run({ h: b.h, g: b.g, z: b.z });
-    const alpha = beta.alpha.data as Float32Array,
-      betaP = beta.beta.data as Float32Array;
+    const p = await s.animation.run({ h: b.h, g: b.g, z: b.z });
+    return { h: b.h, g: b.g, z: b.z, alpha: p.alpha, beta: p.beta };
+  }
+
+  private async runModels(agents: GestureAgent[]): Promise<void> {
+    const r = await this.infer();
+    const alpha = r.alpha.data as Float32Array,
+      betaP = r.beta.data as Float32Array;
     const { h, g, z } = this.sizes;
     for (const agent of agents) {
       const i = agent.index;
-      this.buf.h_prev.set((b.h.data as Float32Array).subarray(i * h, (i + 1) * h), i * h);
-      this.buf.g_prev.set((b.g.data as Float32Array).subarray(i * g, (i + 1) * g), i * g);
-      this.buf.z_prev.set((b.z.data as Float32Array).subarray(i * z, (i + 1) * z), i * z);
+      this.buf.h_prev.set((r.h.data as Float32Array).subarray(i * h, (i + 1) * h), i * h);
+      this.buf.g_prev.set((r.g.data as Float32Array).subarray(i * g, (i + 1) * g), i * g);
+      this.buf.z_prev.set((r.z.data as Float32Array).subarray(i * z, (i + 1) * z), i * z);
       for (let k = 0; k < 45; k++) {
         const al = alpha[i * 45 + k],
           be = betaP[i * 45 + k];
@@ -325,6 +348,6 @@ export class AgentPool {
         describeLocalPose(this.rig, agent.pose, agent.description, this.scratch);
       else agent.description.set(this.learned);
     }
-    for (const t of [b.h, b.g, b.z, beta.alpha, beta.beta]) t.dispose();
+    for (const t of [r.h, r.g, r.z, r.alpha, r.beta]) t.dispose();
   }
 }

@@ -29,6 +29,8 @@ export function urlReader(base: string, fetchFn: typeof fetch = fetch): ModelRea
 export interface AgentModels {
   manifest: AgentManifest;
   sessions: Record<ModelName, ort.InferenceSession>;
+  /** The fused step model, where the manifest has one. */
+  step: ort.InferenceSession | null;
 }
 
 async function sha256Hex(bytes: Uint8Array): Promise<string> {
@@ -55,9 +57,12 @@ export async function loadModels(read: ModelReader, rig: Rig): Promise<AgentMode
   }
   const manifest = checkManifest(parsed, rig);
   const sizes = tensorSizes(manifest);
-  const sessions = {} as Record<ModelName, ort.InferenceSession>;
-  for (const name of MODEL_NAMES) {
-    const entry = manifest.models[name];
+  const sessions = {} as Record<ModelName | 'step', ort.InferenceSession>;
+  const names: (ModelName | 'step')[] = manifest.models.step
+    ? [...MODEL_NAMES, 'step']
+    : MODEL_NAMES;
+  for (const name of names) {
+    const entry = manifest.models[name]!;
     const bytes = await read(entry.file);
     const hash = await sha256Hex(bytes);
     if (hash !== entry.sha256)
@@ -95,5 +100,6 @@ export async function loadModels(read: ModelReader, rig: Rig): Promise<AgentMode
     }
     sessions[name] = session;
   }
-  return { manifest, sessions };
+  const { step = null, ...three } = sessions;
+  return { manifest, sessions: three, step };
 }

@@ -17,7 +17,10 @@ import { timeAsync, timeSync, type Timing } from './timing.ts';
 export interface BenchResult {
   machine: string;
   node: string;
+  /** Fused step model (one onnxruntime call a frame), by pool size. */
   agentStep: Record<string, Timing & { perAgentMedian: number }>;
+  /** The same with the three model files (three calls a frame), one agent. */
+  agentStepThreeFiles: Timing | null;
   binding: Timing;
   learnedFrame: Timing;
   mixerFrame: Timing;
@@ -26,19 +29,29 @@ export interface BenchResult {
 
 export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise<BenchResult> {
   const agentStep: BenchResult['agentStep'] = {};
-  for (const n of [1, 8, 64]) {
-    const pool = await AgentPool.load(read, rig, { size: n });
+  const timeSteps = async (n: number, fused: boolean) => {
+    const pool = await AgentPool.load(read, rig, { size: n, fused });
     const restart = () =>
       pool.agents.forEach(
         (a) => a.busy || a.wave({ arm: 'right', exaggeration: 0.5, frames: 3000 }),
       );
     restart();
-    const t = await timeAsync(runs, 100, async () => {
-      restart();
-      await pool.step();
-    });
-    agentStep[String(n)] = { ...t, perAgentMedian: t.median / n };
+    return {
+      fusedModel: pool.models.step !== null && fused,
+      timing: await timeAsync(runs, 100, async () => {
+        restart();
+        await pool.step();
+      }),
+    };
+  };
+  let fusedModel = false;
+  for (const n of [1, 8, 64]) {
+    const r = await timeSteps(n, true);
+    fusedModel = r.fusedModel;
+    agentStep[String(n)] = { ...r.timing, perAgentMedian: r.timing.median / n };
   }
+  // The baseline for the fused model, in the same run.
+  const agentStepThreeFiles = fusedModel ? (await timeSteps(1, false)).timing : null;
 
   // The same character for both: the default mannequin.
   const character = createMannequin(rig);
@@ -87,6 +100,7 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
     machine: `${cpu[0]?.model ?? 'unknown CPU'} x${cpu.length}`,
     node: process.version,
     agentStep,
+    agentStepThreeFiles,
     binding: bindingTime,
     learnedFrame,
     mixerFrame,
@@ -103,6 +117,9 @@ export function formatBench(r: BenchResult): string {
       ([n, t]) =>
         `agent step, ${n.padStart(2)} agents: ${ms(t)}; ${t.perAgentMedian.toFixed(3)} ms per agent`,
     ),
+    ...(r.agentStepThreeFiles
+      ? [`agent step,  1 agent, three model files (no fused step): ${ms(r.agentStepThreeFiles)}`]
+      : []),
     `binding update (mannequin): ${ms(r.binding)}`,
     `learned frame (1 agent step + binding): ${ms(r.learnedFrame)}`,
     `AnimationMixer frame (canned clip, same character): ${ms(r.mixerFrame)}`,

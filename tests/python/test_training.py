@@ -100,6 +100,24 @@ def test_cli_reports_errors_with_exit_2(tmp_path, capsys):
     assert "no readable index.json" in capsys.readouterr().err
 
 
+def test_hand_shapes_are_the_clips_mean_finger_poses(procedural_dataset):
+    from rlanimate.clips import load_dataset
+    from rlanimate.hand_shapes import finger_joints, hand_shapes
+
+    rig = load_rig()
+    data = load_dataset(procedural_dataset, rig)
+    shapes = hand_shapes(data, rig)
+    left = finger_joints(rig, "Left")
+    assert shapes["joints"]["left"] == [rig.joints[j] for j in left]
+    assert "LeftHandIndex1" not in shapes["joints"]["left"]  # in the action
+    middle = shapes["joints"]["left"].index("LeftHandMiddle2")
+    # The procedural pointing hand curls its middle finger; the waving hand stays open.
+    curl = lambda q: 2 * float(torch.acos(torch.clamp(torch.tensor(q[0]).abs(), max=1.0)))  # noqa: E731
+    neutral = rig.neutral[rig.index("LeftHandMiddle2")].tolist()
+    assert curl(shapes["point"]["left"][middle]) > curl(neutral) + 0.5
+    assert abs(curl(shapes["wave"]["left"][middle]) - curl(neutral)) < 0.05
+
+
 def test_export_matches_torch_and_the_contract(procedural_dataset, tmp_path):
     trainer = train_mod.train(procedural_dataset, tmp_path / "run", tiny(), progress=False, eval_every=0)
     out = tmp_path / "models"
@@ -111,7 +129,23 @@ def test_export_matches_torch_and_the_contract(procedural_dataset, tmp_path):
     assert manifest["evaluation"]["parityMaxAbsDiff"] < 1e-4
     assert manifest["rigSha256"] == load_rig().sha256
     assert manifest["training"]["sampleEpisodes"] == 4
-    for name in ("portrayal", "behaviour", "animation"):
+    assert [t["name"] for t in manifest["models"]["step"]["inputs"]] == [
+        "objective",
+        "action_prev",
+        "h_prev",
+        "g_prev",
+        "z_prev",
+        "noise",
+    ]
+    assert [t["name"] for t in manifest["models"]["step"]["outputs"]] == [
+        "description",
+        "h",
+        "g",
+        "z",
+        "alpha",
+        "beta",
+    ]
+    for name in ("portrayal", "behaviour", "animation", "step"):
         model = onnx.load(str(out / f"{name}.onnx"))
         assert model.opset_import[0].version >= 17
         for value in model.graph.input:

@@ -193,3 +193,29 @@ describe('hand shapes', () => {
     ).rejects.toThrow(/hand-shape joint 'LeftHandClaw1' is not in the rig/);
   });
 });
+
+describe('the fused step model', () => {
+  it('gives the three files’ actions, one call a frame', async () => {
+    const parity = loadFixture('agent-tiny/parity.json');
+    const fused = await load(dir, { size: 1 });
+    const three = await AgentPool.load(directoryReader(dir), rig, { fused: false });
+    expect(fused.models.step).not.toBeNull();
+    let worst = 0;
+    for (let t = 0; t < parity.steps; t++) {
+      const a = Float32Array.from(
+        await fused.stepObjectives(parity.objectives[t], parity.noise[t]),
+      );
+      const b = await three.stepObjectives(parity.objectives[t], parity.noise[t]);
+      for (let k = 0; k < 45; k++) worst = Math.max(worst, Math.abs(a[k] - b[k]));
+    }
+    expect(worst).toBeLessThan(1e-5);
+  });
+  it('refuses a manifest whose step model has the wrong inputs', async () => {
+    const d = mkdtempSync(join(tmpdir(), 'rlanimate-step-'));
+    cpSync(dir, d, { recursive: true });
+    const m = JSON.parse(readFileSync(join(d, 'agent.json'), 'utf8'));
+    m.models.step.inputs = m.models.step.inputs.slice(1);
+    writeFileSync(join(d, 'agent.json'), JSON.stringify(m));
+    await expect(load(d)).rejects.toThrow(/the fused step model must map \[objective,/);
+  });
+});
