@@ -10,6 +10,7 @@ import { proceduralDataset } from '../src/data/dataset.ts';
 import { jitterMm, pointingErrorDeg, score, smoothness, SG_WINDOW } from '../src/metrics/index.ts';
 import { canonicalRig as rig, describeLocalPose } from '../src/rig/index.ts';
 import { positionsFromDescriptions } from '../src/eval/evaluateClips.ts';
+import { importFile } from '../src/import/importFile.ts';
 import type { Arm } from '../src/rig/objective.ts';
 import { Character, fetchCharacter, mannequinModel, parseCharacter } from './characters.ts';
 import { MetricsPanel, status } from './panel.ts';
@@ -144,12 +145,16 @@ function onGestureEnd(
   }
 }
 
-async function startReplay(): Promise<void> {
+/** Replays a clip's objective beside a ghost of it: a held-out procedural clip, or `given`. */
+async function startReplay(given?: Clip): Promise<void> {
   if (!pool) return;
-  status('Generating the held-out clips…');
-  await new Promise((r) => setTimeout(r, 0));
-  const test = proceduralDataset(rig, 1).test;
-  const clip = test[Math.floor(Math.random() * test.length)];
+  let clip = given;
+  if (!clip) {
+    status('Generating the held-out clips…');
+    await new Promise((r) => setTimeout(r, 0));
+    const test = proceduralDataset(rig, 1).test;
+    clip = test[Math.floor(Math.random() * test.length)];
+  }
   if (replay) stage.scene.remove(replay.ghost.holder);
   const holder = new Group();
   holder.position.set(-1.1, 0, 0);
@@ -163,6 +168,25 @@ async function startReplay(): Promise<void> {
   traces[0] = [];
   replay = { clip, ghost, poses, frame: 0, reference: [], generated: [] };
   status(`Replaying ${clip.name}: the ghost on the left is the reference.`);
+}
+
+/** Imports a Mixamo clip in the browser (the same importer as `rlanimate import`) and replays it. */
+async function importMotion(file: File): Promise<void> {
+  try {
+    status(`Importing ${file.name}…`);
+    const imported = await importFile(rig, new Uint8Array(await file.arrayBuffer()), file.name);
+    const l = imported.clip.label;
+    const what =
+      l.type === 'point'
+        ? `pointing, ${l.arm} arm, target [${l.target.map((v) => v.toFixed(2)).join(', ')}]`
+        : `waving, ${l.arm} arm`;
+    await startReplay(imported.clip);
+    status(
+      `Imported ${file.name} (${what}, ${l.frames} frames${imported.flags.length ? '; ' + imported.flags.join('; ') : ''}): the ghost on the left is the clip.`,
+    );
+  } catch (e) {
+    status(`${file.name} could not be imported: ${(e as Error).message}`, true);
+  }
 }
 
 function updateReplay(): void {
@@ -252,6 +276,10 @@ function wireUi(): void {
       status((e as Error).message, true);
     }
   };
+  $('motion-file').addEventListener('change', (e) => {
+    const f = (e.target as HTMLInputElement).files?.[0];
+    if (f) void importMotion(f);
+  });
   $('character-file').addEventListener('change', (e) => {
     const f = (e.target as HTMLInputElement).files?.[0];
     if (f) void load(f);

@@ -12,6 +12,7 @@ import { repoRoot } from '../ts/helpers.ts';
 
 const CHROMIUM = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
 const built = existsSync(join(repoRoot, 'dist/web/index.html'));
+const waveClip = join(repoRoot, '..', 'shared', 'mixamo', 'wave', 'waving-9e6543f7.fbx');
 const xbot = join(repoRoot, '..', 'shared', 'mixamo', 'characters', 'xbot-002f8d26.glb');
 const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
 if (!mustRun && (!existsSync(CHROMIUM) || !built))
@@ -110,6 +111,9 @@ describe.skipIf(!mustRun && (!existsSync(CHROMIUM) || !built))('demo in Chromium
     expect(angles.length).toBeGreaterThan(10);
     // At the hold, the hand points its best: that is where it "ends" its reach (the demo's aim
     // correction turns the learned arm the last degrees onto the target).
+    console.log(
+      `closest the hand came to the clicked target: ${Math.min(...angles).toFixed(2)} deg`,
+    );
     expect(Math.min(...angles)).toBeLessThan(10);
   }, 60_000);
 
@@ -150,6 +154,22 @@ describe.skipIf(!mustRun && (!existsSync(CHROMIUM) || !built))('demo in Chromium
         () => (window as any).rlanimateDemo.characters[0].binding.joints.length,
       );
       expect(bones).toBeGreaterThan(40);
+      expect(errors).toEqual([]);
+    },
+    40_000,
+  );
+
+  it.skipIf(!existsSync(waveClip) && process.env.RLANIMATE_REQUIRE_SHARED !== '1')(
+    'imports a real Mixamo waving clip in the browser and replays its objective',
+    async () => {
+      await page.setInputFiles('#motion-file', waveClip);
+      await page.waitForFunction(
+        () => /Imported waving-9e6543f7/.test(document.getElementById('status')!.textContent ?? ''),
+        null,
+        { timeout: 30_000 },
+      );
+      const text = await page.evaluate(() => document.getElementById('status')!.textContent);
+      expect(text).toMatch(/waving, right arm, 17 frames/);
       expect(errors).toEqual([]);
     },
     40_000,

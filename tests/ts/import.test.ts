@@ -264,4 +264,38 @@ describe.skipIf(!haveShared && !requireShared)('real Mixamo clips (../shared/mix
     const report = JSON.parse(readFileSync(join(out, 'import-report.json'), 'utf8'));
     expect(report.rejected).toHaveLength(5);
   }, 60_000);
+  it("rlanimate dataset --source DIR builds the paper's split with no motion on both sides of it", () => {
+    const out = join(mkdtempSync(join(tmpdir(), 'rlanimate-mixamo-')), 'mixamo');
+    const r = cli('dataset', '--source', mixamo, '--out', out, '--no-contact-sheet');
+    expect(r.status, r.stderr).toBe(0);
+    const summary = JSON.parse(r.stdout);
+    expect(summary.counts).toEqual({
+      'train.point.left': 25,
+      'train.point.right': 25,
+      'train.wave.left': 25,
+      'train.wave.right': 25,
+      'test.point.left': 3,
+      'test.point.right': 3,
+      'test.wave.left': 2,
+      'test.wave.right': 2,
+      seen: 10,
+    });
+    const [lo, hi] = summary.waving.trainExaggeration;
+    for (const e of summary.waving.testExaggeration)
+      expect(e < lo || e > hi, `test wave ${e}`).toBe(true);
+    expect(summary.import.rejected).toEqual([]);
+    expect(summary.import.skipped.every((s: { file: string }) => s.file.includes('/idle/'))).toBe(
+      true,
+    );
+    const index = JSON.parse(readFileSync(join(out, 'index.json'), 'utf8'));
+    const clip = (rel: string) => JSON.parse(readFileSync(join(out, rel), 'utf8'));
+    const sources = (rels: string[]) => new Set(rels.map((rel) => clip(rel).provenance.source));
+    const train = sources(index.train);
+    // Held out means held out: no source file of a test clip, nor a copy of its motion, trains.
+    const held = summary.import.duplicates
+      .filter((g: string[]) => g.some((f) => sources(index.test).has(f)))
+      .flat();
+    for (const f of [...sources(index.test), ...held]) expect(train.has(f), f).toBe(false);
+    expect(index.seen.every((s: string) => index.train.includes(s))).toBe(true);
+  }, 180_000);
 });
