@@ -1,18 +1,21 @@
 /**
  * Aim correction, a presentation layer over the learned pose: once the learned arm already
  * points near the target (within AIM_FULL_DEG), the upper arm is turned the rest of the way by
- * IK (rig/aim.ts); beyond AIM_NONE_DEG (reaching out, returning) nothing changes, and in
- * between the correction fades. Stateless per frame, so it cannot drift, and it leaves the
- * agent's recurrent state alone: the models still see their own actions.
+ * IK (rig/aim.ts); beyond AIM_NONE_DEG (at rest, or turned away) nothing changes, and in
+ * between the correction fades in. Stateless per frame, so it cannot drift, and it leaves the
+ * agent's recurrent state alone: the models still see their own actions. The wide band keeps the
+ * added motion gentle: on the procedural held-out points a 20-45 degree band gave wrist jerk 126
+ * m/s^3 (the learned motion: 47), this one 79, for 0.25 degrees of remaining error.
  */
 import { aimArm } from '../rig/aim.ts';
 import { createPoseBuffers, fkRig, type PoseBuffers } from '../rig/fk.ts';
 import type { Arm } from '../rig/objective.ts';
-import { exp, inv, log, mul, normalize } from '../rig/quat.ts';
+import { applyFraction } from '../rig/pose.ts';
+import { inv, mul, normalize } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
 
-export const AIM_FULL_DEG = 20;
-export const AIM_NONE_DEG = 45;
+export const AIM_FULL_DEG = 10;
+export const AIM_NONE_DEG = 90;
 
 const smoothstep = (x: number) => (x <= 0 ? 0 : x >= 1 ? 1 : x * x * (3 - 2 * x));
 
@@ -20,7 +23,6 @@ export class AimCorrector {
   private readonly aimed: Float64Array;
   private readonly buffers: PoseBuffers;
   private readonly d = new Float64Array(4);
-  private readonly v = new Float64Array(3);
 
   constructor(private readonly rig: Rig) {
     this.aimed = new Float64Array(rig.joints.length * 4);
@@ -51,10 +53,7 @@ export class AimCorrector {
     // pose[joint] *= (pose[joint]^-1 aimed[joint])^weight
     inv(this.d, 0, pose, joint * 4);
     mul(this.d, 0, this.d, 0, this.aimed, joint * 4);
-    log(this.v, 0, this.d, 0);
-    for (let c = 0; c < 3; c++) this.v[c] *= weight;
-    exp(this.d, 0, this.v, 0);
-    mul(pose, joint * 4, pose, joint * 4, this.d, 0);
+    applyFraction(pose, joint * 4, pose, joint * 4, this.d, 0, weight);
     normalize(pose, joint * 4, pose, joint * 4);
     return weight;
   }

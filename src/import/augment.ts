@@ -13,14 +13,12 @@ import { clipPositions } from '../eval/evaluateClips.ts';
 import { apexFrame, type PositionSequence } from '../metrics/index.ts';
 import { aimArm } from '../rig/aim.ts';
 import type { Arm } from '../rig/objective.ts';
-import { mirrorMap, mirrorPose } from '../rig/pose.ts';
-import { exp, inv, log, mul, normalize } from '../rig/quat.ts';
+import { applyFraction, mirrorMap, mirrorPose } from '../rig/pose.ts';
+import { inv, mul, normalize } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
 
 const SIDE = { left: 0, right: 5 } as const;
 const INDEX = 4;
-const _a = new Float64Array(4);
-const _v = new Float64Array(3);
 
 /** How far the index base has moved from frame 0, relative to the apex: 0 at rest, 1 at the apex. */
 export function reachProfile(x: PositionSequence, arm: Arm, apex: number): Float64Array {
@@ -33,17 +31,6 @@ export function reachProfile(x: PositionSequence, arm: Arm, apex: number): Float
     );
   const top = reach(apex) || 1;
   return Float64Array.from({ length: x.frames }, (_, t) => Math.min(1, reach(t) / top));
-}
-
-/** out = q * exp(w * log(d)): a fraction w of the rotation d, applied after q. */
-function applyPartial(out: Float64Array, o: number, q: Float64Array, d: Float64Array, w: number) {
-  log(_v, 0, d, 0);
-  _v[0] *= w;
-  _v[1] *= w;
-  _v[2] *= w;
-  exp(_a, 0, _v, 0);
-  mul(out, o, q, o, _a, 0);
-  normalize(out, o, out, o);
 }
 
 export function mirrorClip(rig: Rig, clip: Clip, name: string): Clip {
@@ -89,7 +76,8 @@ export function reaimClip(
   mul(delta, 0, delta, 0, aimed, joint * 4);
   const out = frames.map((f, t) => {
     const g = Float64Array.from(f);
-    applyPartial(g, joint * 4, f, delta, profile[t]);
+    applyFraction(g, joint * 4, f, joint * 4, delta, 0, profile[t]);
+    normalize(g, joint * 4, g, joint * 4);
     return g;
   });
   return {
@@ -147,13 +135,7 @@ export function rescaleWave(rig: Rig, clip: Clip, factor: number, name: string):
       // pose = mean * exp(s * log(mean^-1 f)), blended in over the raised phase.
       inv(d, 0, mean, 0);
       mul(d, 0, d, 0, f, j * 4);
-      log(_v, 0, d, 0);
-      const w = 1 + (factor - 1) * raised[t];
-      _v[0] *= w;
-      _v[1] *= w;
-      _v[2] *= w;
-      exp(_a, 0, _v, 0);
-      mul(out[t], j * 4, mean, 0, _a, 0);
+      applyFraction(out[t], j * 4, mean, 0, d, 0, 1 + (factor - 1) * raised[t]);
       normalize(out[t], j * 4, out[t], j * 4);
     });
   }

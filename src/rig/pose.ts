@@ -25,6 +25,24 @@ export function rotateLocal(pose: Vec, joint: number, v: Vec): void {
   mul(pose, joint * 4, pose, joint * 4, _q, 0);
 }
 
+/** out = q * exp(w * log(d)): a fraction w of the rotation d, after q (w > 1 extrapolates). */
+export function applyFraction(
+  out: Vec,
+  o: number,
+  q: Vec,
+  qi: number,
+  d: Vec,
+  di: number,
+  w: number,
+): void {
+  log(_v, 0, d, di);
+  _v[0] *= w;
+  _v[1] *= w;
+  _v[2] *= w;
+  exp(_q, 0, _v, 0);
+  mul(out, o, q, qi, _q, 0);
+}
+
 /** out[j] = a[j] * exp(s * log(a[j]^-1 b[j])) for every joint; s outside [0, 1] extrapolates. */
 export function blendPoses(a: Vec, b: Vec, s: number, out: Vec, joints?: ArrayLike<number>): void {
   const count = joints ? joints.length : a.length / 4;
@@ -32,12 +50,7 @@ export function blendPoses(a: Vec, b: Vec, s: number, out: Vec, joints?: ArrayLi
     const o = (joints ? joints[k] : k) * 4;
     inv(_d, 0, a, o);
     mul(_d, 0, _d, 0, b, o);
-    log(_v, 0, _d, 0);
-    _v[0] *= s;
-    _v[1] *= s;
-    _v[2] *= s;
-    exp(_q, 0, _v, 0);
-    mul(out, o, a, o, _q, 0);
+    applyFraction(out, o, a, o, _d, 0, s);
   }
 }
 

@@ -20,7 +20,7 @@ import { importFile, typeFromFolder } from '../../src/import/importFile.ts';
 import { importBatch } from '../../src/import/importBatch.ts';
 import { activeRange, labelMotion, oscillation } from '../../src/import/label.ts';
 import { apexFrame, pointingErrorDeg } from '../../src/metrics/index.ts';
-import { canonicalRig as rig, fkRig, type Rig } from '../../src/rig/index.ts';
+import { canonicalRig as rig, type Rig } from '../../src/rig/index.ts';
 import { repoRoot } from './helpers.ts';
 
 const mixamo = join(repoRoot, '..', 'shared', 'mixamo');
