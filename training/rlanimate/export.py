@@ -394,7 +394,15 @@ def model_card(m: dict) -> str:
         f"built by `npx rlanimate dataset --source {t.get('source')} --out {t.get('data')} --seed {t.get('datasetSeed')}`",
         f"- training: `{t.get('command')}`; seed {t.get('seed')}; {t.get('epochs')} epochs; "
         f"{t.get('sampleEpisodes')} sample episodes; {t.get('wallTimeS')} s of training wall time",
-        f"- ONNX parity (onnxruntime vs torch, 100 steps): max abs diff {m['evaluation'].get('parityMaxAbsDiff'):.2e}",
+        f"- ONNX parity (onnxruntime vs torch, 100 steps, the three files and the fused `step.onnx`): "
+        f"max abs diff {m['evaluation'].get('parityMaxAbsDiff'):.2e}",
+        "- files: `portrayal.onnx`, `behaviour.onnx`, `animation.onnx` (the paper's three models) and "
+        "`step.onnx` (the three fused, one call a frame; the runtime's default)"
+        + (
+            f"; hand shapes: the mean finger poses of `{t.get('data')}`'s training clips"
+            if m.get("handShapes")
+            else ""
+        ),
         "",
     ]
     for split in ("test", "seen"):
