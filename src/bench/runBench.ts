@@ -115,7 +115,7 @@ export function formatBench(r: BenchResult): string {
     `machine: ${r.machine}, node ${r.node}`,
     ...Object.entries(r.agentStep).map(
       ([n, t]) =>
-        `agent step, ${n.padStart(2)} agents: ${ms(t)}; ${t.perAgentMedian.toFixed(3)} ms per agent`,
+        `agent step, ${n.padStart(2)} agents${r.agentStepThreeFiles ? ' (fused step model)' : ''}: ${ms(t)}; ${t.perAgentMedian.toFixed(3)} ms per agent`,
     ),
     ...(r.agentStepThreeFiles
       ? [`agent step,  1 agent, three model files (no fused step): ${ms(r.agentStepThreeFiles)}`]
