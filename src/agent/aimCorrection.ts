@@ -3,9 +3,10 @@
  * points near the target (within AIM_FULL_DEG), the upper arm is turned the rest of the way by
  * IK (rig/aim.ts); beyond AIM_NONE_DEG (at rest, or turned away) nothing changes, and in
  * between the correction fades in. Stateless per frame, so it cannot drift, and it leaves the
- * agent's recurrent state alone: the models still see their own actions. The wide band keeps the
- * added motion gentle: on the procedural held-out points a 20-45 degree band gave wrist jerk 126
- * m/s^3 (the learned motion: 47), this one 79, for 0.25 degrees of remaining error.
+ * agent's recurrent state alone: the models still see their own actions. On the procedural
+ * held-out points (learned: wrist jerk 47 m/s^3, apex error up to 21 degrees) a 20-45 degree band
+ * leaves at most 0.22 degrees and jerk 126; this 15-60 band at most 1.3 degrees and jerk 104;
+ * wider bands (10-60, 15-70) start correcting arms still on their way and move the apex.
  */
 import { aimArm } from '../rig/aim.ts';
 import { createPoseBuffers, fkRig, type PoseBuffers } from '../rig/fk.ts';
@@ -14,8 +15,8 @@ import { applyFraction } from '../rig/pose.ts';
 import { inv, mul, normalize } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
 
-export const AIM_FULL_DEG = 10;
-export const AIM_NONE_DEG = 90;
+export const AIM_FULL_DEG = 15;
+export const AIM_NONE_DEG = 60;
 
 const smoothstep = (x: number) => (x <= 0 ? 0 : x >= 1 ? 1 : x * x * (3 - 2 * x));
 

@@ -112,7 +112,7 @@ describe('rlanimate dataset, eval and bench', () => {
     expect(again.status).toBe(2);
     expect(again.stderr).toMatch(/already exists; pass --force/);
     expect(cli('dataset', '--source', 'elsewhere', '--out', data).stderr).toMatch(
-      /only 'procedural'/,
+      /--source elsewhere: no such folder \(or use 'procedural'\)/,
     );
   });
   it('eval scores every clip, gives means per behaviour, and names the clips it cannot evaluate', () => {

@@ -284,9 +284,9 @@ describe.skipIf(!haveShared && !requireShared)('real Mixamo clips (../shared/mix
     for (const e of summary.waving.testExaggeration)
       expect(e < lo || e > hi, `test wave ${e}`).toBe(true);
     expect(summary.import.rejected).toEqual([]);
-    expect(summary.import.skipped.every((s: { file: string }) => s.file.includes('/idle/'))).toBe(
-      true,
-    );
+    expect(
+      summary.import.skipped.every((s: { file: string }) => /\/(idle|characters)\//.test(s.file)),
+    ).toBe(true);
     const index = JSON.parse(readFileSync(join(out, 'index.json'), 'utf8'));
     const clip = (rel: string) => JSON.parse(readFileSync(join(out, rel), 'utf8'));
     const sources = (rels: string[]) => new Set(rels.map((rel) => clip(rel).provenance.source));
