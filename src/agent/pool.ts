@@ -16,7 +16,8 @@ import { encodeAction } from '../rig/codec.ts';
 import { loadModels, type AgentModels, type ModelReader } from './sessions.ts';
 import { Sampler } from './sampling.ts';
 import { AimCorrector } from './aimCorrection.ts';
-import { applyHandShape, parseHandShapes, type HandShapes } from './handShape.ts';
+import { GazeLayer } from './gaze.ts';
+import { applyHandShape, handShapeWeight, parseHandShapes, type HandShapes } from './handShape.ts';
 
 export interface PointOptions {
   target: ArrayLike<number>;
@@ -176,6 +177,7 @@ export class AgentPool {
   private readonly sampler: Sampler | null;
   private readonly handShapes: HandShapes | null;
   private readonly aim: AimCorrector | null;
+  private readonly gaze: GazeLayer;
   /** The learned pose's description, which a single-state agent feeds back. */
   private readonly learned = new Float64Array(42);
 
@@ -221,6 +223,7 @@ export class AgentPool {
     this.sampler = options.sampleSeed === undefined ? null : new Sampler(options.sampleSeed);
     this.handShapes = m.handShapes ? parseHandShapes(rig, m.handShapes) : null;
     this.aim = options.aimCorrection ? new AimCorrector(rig) : null;
+    this.gaze = new GazeLayer(rig);
     const mean = m.training.meanFrames ?? {};
     this.defaultFrames = {
       point: Math.round(mean.point ?? 75),
@@ -328,25 +331,25 @@ export class AgentPool {
       describeLocalPose(this.rig, agent.pose, this.learned, this.scratch);
       if (this.manifest.posteriorInput === 'previous-real-description')
         this.buf.description.set(this.learned, i * 42);
-      // Presentation layers: the fingers (outside the action and the description) and the
-      // optional aim correction; the models never see them.
+      // Presentation layers, which the models never see: the eyes and fingers (outside the
+      // action) and the optional aim correction.
       const a = agent.active;
-      if (this.handShapes && a)
-        applyHandShape(
-          this.handShapes,
-          this.rig,
-          a.gesture.type,
-          a.gesture.arm,
-          a.t / a.frames,
-          agent.pose,
-        );
-      if (
-        this.aim &&
-        a?.gesture.type === 'point' &&
-        this.aim.apply(agent.pose, a.gesture.arm, a.gesture.target) > 0
-      )
+      if (a) {
+        const progress = a.t / a.frames;
+        const target = a.gesture.type === 'point' ? a.gesture.target : null;
+        this.gaze.apply(agent.pose, this.scratch, target, handShapeWeight(progress));
+        if (this.handShapes)
+          applyHandShape(
+            this.handShapes,
+            this.rig,
+            a.gesture.type,
+            a.gesture.arm,
+            progress,
+            agent.pose,
+          );
+        if (this.aim && target) this.aim.apply(agent.pose, a.gesture.arm, target);
         describeLocalPose(this.rig, agent.pose, agent.description, this.scratch);
-      else agent.description.set(this.learned);
+      } else agent.description.set(this.learned);
     }
     for (const t of [r.h, r.g, r.z, r.alpha, r.beta]) t.dispose();
   }

@@ -5,7 +5,8 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { AgentPool } from '../../src/agent/index.ts';
 import { directoryReader } from '../../src/agent/nodeReader.ts';
-import { canonicalRig as rig } from '../../src/rig/index.ts';
+import { canonicalRig as rig, fkRig } from '../../src/rig/index.ts';
+import { mulVec } from '../../src/rig/quat.ts';
 import { loadFixture, repoRoot } from './helpers.ts';
 
 const dir = join(repoRoot, 'tests/fixtures/agent-tiny');
@@ -217,5 +218,31 @@ describe('the fused step model', () => {
     m.models.step.inputs = m.models.step.inputs.slice(1);
     writeFileSync(join(d, 'agent.json'), JSON.stringify(m));
     await expect(load(d)).rejects.toThrow(/the fused step model must map \[objective,/);
+  });
+});
+
+describe('gaze', () => {
+  it('turns the eyes towards the pointing target, by up to 35 degrees, and back at the end', async () => {
+    const pool = await load();
+    const agent = pool.agents[0];
+    const target = [0.6, 0.6, 2.5];
+    const eye = rig.index('LeftEye');
+    const neutralEye = Array.from(rig.neutral.subarray(eye * 4, eye * 4 + 4));
+    const eyeError = (pose: Float64Array) => {
+      const fk = fkRig(rig, pose);
+      const dir = new Float64Array(3);
+      mulVec(dir, 0, fk.rotations, eye * 4, [0, 0, 1], 0);
+      const to = [0, 1, 2].map((c) => target[c] - fk.positions[eye * 3 + c]);
+      const cos = (dir[0] * to[0] + dir[1] * to[1] + dir[2] * to[2]) / Math.hypot(...to);
+      return (Math.acos(Math.min(1, cos)) * 180) / Math.PI;
+    };
+    agent.point({ target, arm: 'left', frames: 20 });
+    for (let t = 0; t < 10; t++) await pool.step(); // t/N = 0.5: the full weight
+    const withoutGaze = Float64Array.from(agent.pose);
+    withoutGaze.set(neutralEye, eye * 4);
+    const turned = eyeError(withoutGaze) - eyeError(agent.pose);
+    expect(turned).toBeCloseTo(Math.min(35, eyeError(withoutGaze)), 3);
+    while (agent.busy) await pool.step();
+    expect(Array.from(agent.pose.subarray(eye * 4, eye * 4 + 4))).toEqual(neutralEye);
   });
 });
