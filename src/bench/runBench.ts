@@ -38,7 +38,8 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
     restart();
     return {
       fusedModel: pool.models.step !== null && fused,
-      timing: await timeAsync(runs, 100, async () => {
+      // A long warm-up: the first few hundred calls of a process still JIT-compile and settle.
+      timing: await timeAsync(runs, 400, async () => {
         restart();
         await pool.step();
       }),
