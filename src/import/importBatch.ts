@@ -70,7 +70,7 @@ export function reportLines(result: BatchResult): string[] {
         ? `point ${l.arm} target [${l.target.map((v) => v.toFixed(2)).join(', ')}]`
         : `wave ${l.arm} exaggeration ${l.exaggeration.toFixed(2)}`;
     const flags = c.flags.length ? `  FLAGGED: ${c.flags.join('; ')}` : '';
-    return `imported ${c.clip.provenance.source}: ${what}, ${l.frames} frames (${c.info.scheme} names, prefix '${c.info.prefix}')${flags}`;
+    return `imported ${c.clip.provenance.source}: ${what}, ${l.frames} frames of ${c.info.sourceFrames} after trimming rest (${c.info.scheme} names, prefix '${c.info.prefix}')${flags}`;
   });
   for (const r of result.rejected) lines.push(`rejected ${r.file}: ${r.reason}`);
   const flagged = result.imported.filter((c) => c.flags.length).length;

@@ -68,6 +68,7 @@ export async function importFile(
     rig,
     provisional({ type: 'wave', arm: 'left', exaggeration: 0.5, frames: 0 }),
   );
+  const sampled = frames.length;
   const range = activeRange(whole);
   if (!range) throw new ImportError('the animation does not move (both hands stay within 1.5 cm)');
   frames = frames.slice(range[0], range[1] + 1);
@@ -104,7 +105,7 @@ export async function importFile(
       scheme: match.scheme,
       prefix: match.prefix,
       animation: animation.name,
-      sourceFrames: frames.length,
+      sourceFrames: sampled,
       kind: file.kind,
     },
   };
