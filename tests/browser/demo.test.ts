@@ -175,6 +175,28 @@ describe.skipIf(!mustRun && (!existsSync(CHROMIUM) || !built))('demo in Chromium
     40_000,
   );
 
+  it('the embedding page (web/embed) runs the agent in a plain three.js scene', async () => {
+    const embed = await browser.newPage({ viewport: { width: 800, height: 600 } });
+    const embedErrors: string[] = [];
+    embed.on('pageerror', (e) => embedErrors.push(String(e)));
+    embed.on('console', (m) => m.type() === 'error' && embedErrors.push(m.text()));
+    await embed.goto(new URL('embed/', server.resolvedUrls!.local[0]).href);
+    await embed.waitForFunction(() => (window as any).rlanimateEmbed?.agent, null, {
+      timeout: 60_000,
+    });
+    await embed.mouse.click(600, 200);
+    await embed.waitForFunction(
+      () => (window as any).rlanimateEmbed.agent.active?.gesture.type === 'point',
+      null,
+      { timeout: 10_000 },
+    );
+    await embed.waitForTimeout(500);
+    const moving = await embed.evaluate(() => (window as any).rlanimateEmbed.agent.active?.t ?? 0);
+    expect(moving).toBeGreaterThan(3);
+    expect(embedErrors).toEqual([]);
+    await embed.close();
+  }, 90_000);
+
   it('writes a screenshot', async () => {
     mkdirSync(join(repoRoot, 'test-results'), { recursive: true });
     await page.evaluate(() => (window as any).rlanimateDemo.pointAt(0.9, 2.1, 1.0));

@@ -42,8 +42,14 @@ canvas.addEventListener('click', (e) => {
   );
   const p = ray.ray.at(3, ray.ray.origin.clone());
   // The agent's frame: metres from the hips, +Z ahead of the character.
-  agent.point({ target: [p.x, p.y - canonicalRig.rootHeight, p.z] }); // RLAnimate
+  try {
+    agent.point({ target: [p.x, p.y - canonicalRig.rootHeight, p.z] }); // RLAnimate
+  } catch (err) {
+    console.warn((err as Error).message); // a target behind the character or at its shoulder
+  }
 });
+// For automation: what the agent is doing.
+(window as unknown as { rlanimateEmbed: unknown }).rlanimateEmbed = { agent, binding };
 agent.wave({ arm: 'right', exaggeration: 0.6 }); // RLAnimate
 
 let last = 0;
