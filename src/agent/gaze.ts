@@ -13,7 +13,7 @@ export const GAZE_LIMIT_DEG = 35;
 export const GAZE_AHEAD_M = 2;
 
 export class GazeLayer {
-  private readonly eyes: { joint: number; parent: number; axis: Float64Array }[];
+  private readonly eyes: { joint: number; only: Int32Array; parent: number; axis: Float64Array }[];
   private readonly q = new Float64Array(4);
   private readonly v = new Float64Array(3);
   private readonly look = new Float64Array(3);
@@ -25,6 +25,7 @@ export class GazeLayer {
       if (!/Eye$/.test(rig.joints[j])) return;
       this.eyes.push({
         joint: j,
+        only: Int32Array.of(j),
         parent: rig.parents[j],
         axis: rig.effectorAxes.slice(e * 3, e * 3 + 3),
       });
@@ -42,32 +43,41 @@ export class GazeLayer {
       const o = eye.joint * 3;
       const p = fk.positions;
       if (target) for (let c = 0; c < 3; c++) this.look[c] = target[c] - p[o + c];
-      else this.look.set([0, 0, GAZE_AHEAD_M]);
+      else {
+        this.look[0] = this.look[1] = 0;
+        this.look[2] = GAZE_AHEAD_M;
+      }
       // Into the parent's (the head's) frame, where the eye's local rotation lives.
       inv(this.q, 0, fk.rotations, eye.parent * 4);
       mulVec(this.v, 0, this.q, 0, this.look, 0);
       const n = Math.hypot(this.v[0], this.v[1], this.v[2]);
       if (n < 1e-6) continue;
-      // The shortest arc from the eye's forward axis to the look direction, capped.
+      // The shortest arc from the eye's forward axis a to the look direction d, capped.
       const a = eye.axis;
-      const d = [this.v[0] / n, this.v[1] / n, this.v[2] / n];
-      const axis = [
-        a[1] * d[2] - a[2] * d[1],
-        a[2] * d[0] - a[0] * d[2],
-        a[0] * d[1] - a[1] * d[0],
-      ];
-      const s = Math.hypot(axis[0], axis[1], axis[2]);
+      const d0 = this.v[0] / n,
+        d1 = this.v[1] / n,
+        d2 = this.v[2] / n;
+      const x = a[1] * d2 - a[2] * d1,
+        y = a[2] * d0 - a[0] * d2,
+        z = a[0] * d1 - a[1] * d0;
+      const s = Math.hypot(x, y, z);
       const angle = Math.min(
-        Math.atan2(s, a[0] * d[0] + a[1] * d[1] + a[2] * d[2]),
+        Math.atan2(s, a[0] * d0 + a[1] * d1 + a[2] * d2),
         (GAZE_LIMIT_DEG * Math.PI) / 180,
       );
-      const k = eye.joint * 4;
-      if (s < 1e-9) this.want.set([1, 0, 0, 0], k);
-      else {
+      const k = eye.joint * 4,
+        w = this.want;
+      if (s < 1e-9) {
+        w[k] = 1;
+        w[k + 1] = w[k + 2] = w[k + 3] = 0;
+      } else {
         const h = Math.sin(angle / 2) / s;
-        this.want.set([Math.cos(angle / 2), axis[0] * h, axis[1] * h, axis[2] * h], k);
+        w[k] = Math.cos(angle / 2);
+        w[k + 1] = x * h;
+        w[k + 2] = y * h;
+        w[k + 3] = z * h;
       }
-      blendPoses(this.rig.neutral, this.want, weight, pose, [eye.joint]);
+      blendPoses(this.rig.neutral, this.want, weight, pose, eye.only);
     }
   }
 }

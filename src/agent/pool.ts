@@ -8,7 +8,7 @@
  */
 import * as ort from 'onnxruntime-web';
 import { createCodec, poseFromAction, type ActionCodec } from '../rig/codec.ts';
-import { describeLocalPose } from '../rig/description.ts';
+import { createDescriber, describeLocalPose } from '../rig/description.ts';
 import { createPoseBuffers } from '../rig/fk.ts';
 import { gestureHead, pointDirection, type Arm, type Gesture } from '../rig/objective.ts';
 import type { Rig } from '../rig/rig.ts';
@@ -174,6 +174,7 @@ export class AgentPool {
   private readonly neutralDescription: Float32Array;
   private readonly action = new Float64Array(45);
   private readonly scratch;
+  private readonly describe: ReturnType<typeof createDescriber>;
   private readonly sampler: Sampler | null;
   private readonly handShapes: HandShapes | null;
   private readonly aim: AimCorrector | null;
@@ -220,6 +221,7 @@ export class AgentPool {
     this.neutralAction = Float32Array.from(neutralAction);
     this.neutralDescription = Float32Array.from(describeLocalPose(rig, rig.neutral));
     this.scratch = createPoseBuffers(rig.joints.length);
+    this.describe = createDescriber(rig);
     this.sampler = options.sampleSeed === undefined ? null : new Sampler(options.sampleSeed);
     this.handShapes = m.handShapes ? parseHandShapes(rig, m.handShapes) : null;
     this.aim = options.aimCorrection ? new AimCorrector(rig) : null;
@@ -328,7 +330,7 @@ export class AgentPool {
         this.buf.action_prev[i * 45 + k] = v;
       }
       poseFromAction(this.rig, this.codec, this.action, agent.pose);
-      describeLocalPose(this.rig, agent.pose, this.learned, this.scratch);
+      this.describe(agent.pose, this.learned, this.scratch);
       if (this.manifest.posteriorInput === 'previous-real-description')
         this.buf.description.set(this.learned, i * 42);
       // Presentation layers, which the models never see: the eyes and fingers (outside the
@@ -348,7 +350,7 @@ export class AgentPool {
             agent.pose,
           );
         if (this.aim && target) this.aim.apply(agent.pose, a.gesture.arm, target);
-        describeLocalPose(this.rig, agent.pose, agent.description, this.scratch);
+        this.describe(agent.pose, agent.description, this.scratch);
       } else agent.description.set(this.learned);
     }
     for (const t of [r.h, r.g, r.z, r.alpha, r.beta]) t.dispose();

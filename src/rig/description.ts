@@ -2,7 +2,7 @@
  * The 42-dim description d (the paper's Table 2): effector unit vectors for the eyes and index
  * fingers (12), then positions of the 10 description joints (30), in the root frame.
  */
-import { fkRig, createPoseBuffers, type PoseBuffers } from './fk.ts';
+import { fkRig, fkClosure, fkJoints, createPoseBuffers, type PoseBuffers } from './fk.ts';
 import { mulVec, type Vec } from './quat.ts';
 import type { Rig } from './rig.ts';
 
@@ -34,4 +34,15 @@ export function describeLocalPose(
   scratch: PoseBuffers = createPoseBuffers(rig.joints.length),
 ): Vec {
   return describePose(rig, fkRig(rig, local, scratch), out);
+}
+
+/**
+ * A description function that runs FK only over the joints the description depends on (18 of
+ * the rig's 67: hips, spine, head and eyes, the arms to the index base), for per-frame use. The
+ * scratch buffers hold the FK of those joints afterwards.
+ */
+export function createDescriber(rig: Rig): (local: Vec, out: Vec, scratch: PoseBuffers) => Vec {
+  const order = fkClosure(rig.parents, [...rig.descriptionJoints, ...rig.effectorJoints]);
+  return (local, out, scratch) =>
+    describePose(rig, fkJoints(scratch, local, rig.offsets, rig.parents, order), out);
 }

@@ -11,6 +11,7 @@ import {
   poseFromAction,
   shoulderRestPosition,
 } from '../../src/rig/index.ts';
+import { mirrorMap, mirrorPose } from '../../src/rig/pose.ts';
 import { angleBetween, exp } from '../../src/rig/quat.ts';
 import {
   apexFrame,
@@ -140,4 +141,22 @@ describe('savgol.json', () => {
     const x = Float64Array.from(flat(fx.input));
     expectClose(savgolFilter(filter, x, fx.input.length, 2), flat(fx.filtered), 1e-10, 'filtered');
   });
+});
+
+describe('mirror.json', () => {
+  const fx = loadFixture('mirror.json');
+  const map = mirrorMap(rig);
+  it('was written for this rig, with the same joint map', () => {
+    expect(fx.rigSha256).toBe(rig.sha256);
+    expect(Array.from(map)).toEqual(fx.jointMap);
+  });
+  it.each((fx.cases as any[]).map((c: any, i: number): [number, any] => [i, c]))(
+    'case %i: the mirrored pose, and its description, as Python gives them',
+    (_i, c: any) => {
+      const out = new Float64Array(rig.joints.length * 4);
+      mirrorPose(map, flat(c.local), out);
+      expectClose(out, flat(c.mirrored), 1e-12, 'mirrored pose');
+      expectClose(describePose(rig, fkRig(rig, out)), c.mirroredDescription, 1e-9, 'description');
+    },
+  );
 });

@@ -3,7 +3,11 @@ import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import {
   canonicalRig as rig,
+  createDescriber,
+  createPoseBuffers,
   decodeAction,
+  describeLocalPose,
+  fkClosure,
   defaultCodec,
   encodeAction,
   fkRig,
@@ -13,38 +17,53 @@ import { score, smoothness, toSequence } from '../../src/metrics/index.ts';
 
 const codec = defaultCodec(rig);
 const J = rig.joints.length;
+/** Any pose: every joint at an arbitrary unit quaternion. */
+const anyPose = fc
+  .array(fc.double({ min: -1, max: 1, noNaN: true }), { minLength: J * 4, maxLength: J * 4 })
+  .map((raw) => {
+    const local = Float64Array.from(raw);
+    for (let j = 0; j < J; j++) {
+      if (Math.hypot(...local.subarray(j * 4, j * 4 + 4)) < 1e-3) local[j * 4] = 1;
+      normalize(local, j * 4, local, j * 4);
+    }
+    return local;
+  });
 
 describe('properties', () => {
+  it('the per-frame describer (FK over 18 joints) equals the full description', () => {
+    expect(fkClosure(rig.parents, [...rig.descriptionJoints, ...rig.effectorJoints]).length).toBe(
+      18,
+    );
+    const describe = createDescriber(rig);
+    const scratch = createPoseBuffers(J);
+    fc.assert(
+      fc.property(anyPose, (local) => {
+        const got = describe(local, new Float64Array(42), scratch);
+        const want = describeLocalPose(rig, local);
+        for (let k = 0; k < 42; k++) expect(got[k]).toBe(want[k]);
+      }),
+    );
+  });
+
   it('FK keeps every bone length', () => {
     fc.assert(
-      fc.property(
-        fc.array(fc.double({ min: -1, max: 1, noNaN: true }), {
-          minLength: J * 4,
-          maxLength: J * 4,
-        }),
-        (raw) => {
-          const local = Float64Array.from(raw);
-          for (let j = 0; j < J; j++) {
-            if (Math.hypot(...local.subarray(j * 4, j * 4 + 4)) < 1e-3) local[j * 4] = 1;
-            normalize(local, j * 4, local, j * 4);
-          }
-          const p = fkRig(rig, local).positions;
-          for (let j = 1; j < J; j++) {
-            const q = rig.parents[j];
-            const len = Math.hypot(
-              p[j * 3] - p[q * 3],
-              p[j * 3 + 1] - p[q * 3 + 1],
-              p[j * 3 + 2] - p[q * 3 + 2],
-            );
-            const want = Math.hypot(
-              rig.offsets[j * 3],
-              rig.offsets[j * 3 + 1],
-              rig.offsets[j * 3 + 2],
-            );
-            expect(Math.abs(len - want)).toBeLessThan(1e-9);
-          }
-        },
-      ),
+      fc.property(anyPose, (local) => {
+        const p = fkRig(rig, local).positions;
+        for (let j = 1; j < J; j++) {
+          const q = rig.parents[j];
+          const len = Math.hypot(
+            p[j * 3] - p[q * 3],
+            p[j * 3 + 1] - p[q * 3 + 1],
+            p[j * 3 + 2] - p[q * 3 + 2],
+          );
+          const want = Math.hypot(
+            rig.offsets[j * 3],
+            rig.offsets[j * 3 + 1],
+            rig.offsets[j * 3 + 2],
+          );
+          expect(Math.abs(len - want)).toBeLessThan(1e-9);
+        }
+      }),
       { numRuns: 60 },
     );
   });

@@ -9,6 +9,9 @@ Variant = Literal["rlanimate", "single-state", "single-dynamics", "supervised"]
 Mode = Literal["point", "wave", "both"]
 VARIANTS: tuple[str, ...] = ("rlanimate", "single-state", "single-dynamics", "supervised")
 MODES: tuple[str, ...] = ("point", "wave", "both")
+DRAWS: tuple[str, ...] = ("shuffled", "random")
+# What runs saved before a setting existed did: they resume and report as they ran.
+LEGACY = {"mirror": False, "draw": "random", "ema_decay": 0.0}
 
 
 @dataclass(frozen=True)
@@ -29,7 +32,7 @@ class TrainConfig:
     chunks: int = 16  # C
     chunk_length: int = 40  # L
     learning_rate: float = 1e-3
-    grad_clip: float = 100.0
+    grad_clip: float = 5.0  # total gradient norm; the norms are heavy-tailed (median ~1, p99 ~30)
     huber_delta: float = 0.05  # L3, in action units ([0, 1] per component)
     kl_free_nats: float = 1.0  # L2 is max(free nats, KL) per step (PlaNet's free nats)
     kl_weight: float = 1.0
@@ -38,7 +41,16 @@ class TrainConfig:
     position_weight: float = 0.0  # L3 also on joint positions through FK (metres), 0 = off
     position_delta: float = 0.01  # Huber threshold of that term, metres
     burn_in: bool = True  # re-run each chunk's prefix with the current model to get its start state
-    lr_decay: bool = False  # cosine decay of the learning rate to 5% over the run
+    lr_decay: bool = True  # cosine decay of the learning rate to 5% over the run (late epochs settle)
+    # Each episode also enters the buffer mirrored (the other arm): twice the clips' coverage of
+    # targets and exaggerations per arm at no extra sample episodes (train.py, mirror.py).
+    mirror: bool = True
+    # "shuffled": each clip of a behaviour once per pass, in a new random order each pass;
+    # "random": clips drawn with replacement (some are never drawn in 100 epochs).
+    draw: str = "shuffled"
+    # Evaluation and export use an exponential moving average of the weights over the updates
+    # (Polyak averaging; 0 = the last weights): scores then drift less from epoch to epoch.
+    ema_decay: float = 0.997
     seed: int = 1
     threads: int = 2
     model: ModelConfig = ModelConfig()
@@ -46,6 +58,12 @@ class TrainConfig:
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
             raise ValueError(f"variant must be one of {', '.join(VARIANTS)}, not {self.variant!r}")
+        if not 0.0 <= self.ema_decay < 1.0:
+            raise ValueError(f"ema_decay must be in [0, 1), not {self.ema_decay}")
+        if self.draw not in DRAWS:
+            raise ValueError(f"draw must be one of {', '.join(DRAWS)}, not {self.draw!r}")
+        if self.mirror and not self.burn_in:
+            raise ValueError("mirror needs burn_in: a mirrored episode has no stored recurrent states")
         if self.mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}, not {self.mode!r}")
         for f in ("epochs", "updates_per_epoch", "chunks", "chunk_length"):
@@ -58,5 +76,5 @@ class TrainConfig:
     @classmethod
     def from_dict(cls, data: dict) -> TrainConfig:
         known = {f.name for f in fields(cls)}
-        args = {k: v for k, v in data.items() if k in known and k != "model"}
+        args = {k: v for k, v in {**LEGACY, **data}.items() if k in known and k != "model"}
         return cls(**args, model=ModelConfig(**data.get("model", {})))

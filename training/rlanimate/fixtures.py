@@ -17,6 +17,7 @@ from . import metrics, objective, quat
 from .codec import default_codec, pose_from_action
 from .description import description_from_local, joint_positions
 from .fk import fk
+from .mirror import Mirror
 from .rig import load_rig
 
 FIXTURES = Path(__file__).resolve().parents[2] / "tests" / "fixtures"
@@ -193,6 +194,26 @@ def savgol_cases(rng: np.random.Generator) -> dict:
     }
 
 
+def mirror_cases(g: torch.Generator) -> dict:
+    """Poses and their mirror images; descriptions of both (the mirror of one is the other's)."""
+    rig = load_rig()
+    m = Mirror(rig)
+    cases = []
+    for scale in (0.0, 0.3, 1.0):
+        noise = scale * torch.randn(len(rig.joints), 4, generator=g, dtype=torch.float64)
+        local = quat.normalize(rig.neutral + noise)
+        image = m.rotations(local)
+        cases.append(
+            {
+                "local": local.tolist(),
+                "mirrored": image.tolist(),
+                "description": description_from_local(local, rig).tolist(),
+                "mirroredDescription": description_from_local(image, rig).tolist(),
+            }
+        )
+    return {"rigSha256": rig.sha256, "jointMap": m.joint_map, "cases": cases}
+
+
 def main() -> None:
     g = torch.Generator().manual_seed(SEED)
     rng = np.random.default_rng(SEED)
@@ -201,6 +222,7 @@ def main() -> None:
     _write("objective.json", objective_cases())
     _write("metrics.json", metric_cases(rng))
     _write("savgol.json", savgol_cases(rng))
+    _write("mirror.json", mirror_cases(torch.Generator().manual_seed(SEED)))
     print(f"wrote fixtures to {FIXTURES}")
 
 

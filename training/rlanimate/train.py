@@ -8,6 +8,7 @@ Run: python -m rlanimate.train --data data/procedural --out runs/NAME [--variant
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import math
 import os
@@ -22,15 +23,21 @@ from tqdm import tqdm
 
 from .agent_io import agent_step
 from .buffer import Episode, EpisodeBuffer
-from .clips import Dataset, clip_actions, clip_objective, clip_positions, load_dataset
+from .clips import Clip, Dataset, clip_actions, clip_objective, clip_positions, load_dataset
 from .codec import ActionCodec, fitted_codec
-from .config import MODES, VARIANTS, ModelConfig, TrainConfig
+from .config import DRAWS, MODES, VARIANTS, ModelConfig, TrainConfig
 from .environment import FKEnvironment
 from .evaluation import evaluate_clips
+from .mirror import Mirror
 from .models import Agent, BehaviourState
 from .rig import Rig, load_rig
 
 CHECKPOINT = "checkpoint.pt"
+SIZES = {
+    "full": ModelConfig(),
+    "compact": ModelConfig(task_size=64, behaviour_size=64, stochastic_size=16, hidden_size=128),
+    "tiny": ModelConfig(task_size=16, behaviour_size=16, stochastic_size=4, hidden_size=32),
+}
 
 
 def kl_divergence(q_mean, q_std, p_mean, p_std) -> torch.Tensor:
@@ -55,23 +62,32 @@ class TrainingClips:
     objective: list[torch.Tensor]
     motion: list[torch.Tensor]
     positions: list[torch.Tensor]  # [F, 30] reference joint positions
+    mirrored: TrainingClips | None = None  # the same clips mirrored, index for index
 
 
-def prepare(dataset: Dataset, rig: Rig, mode: str) -> TrainingClips:
+def prepare(dataset: Dataset, rig: Rig, mode: str, mirror: bool = False) -> TrainingClips:
     clips = [c for c in dataset.train if mode == "both" or c.type == mode]
     if not clips:
         raise ValueError(f"the dataset at {dataset.root} has no training clips for mode {mode!r}")
-    codec = fitted_codec(rig, torch.cat([c.rotations[:, rig.action_joints] for c in clips]))
-    by_type = {t: [i for i, c in enumerate(clips) if c.type == t] for t in ("point", "wave")}
-    return TrainingClips(
-        rig=rig,
-        codec=codec,
-        dataset=replace(dataset, train=clips),
-        by_type=by_type,
-        objective=[clip_objective(rig, c).float() for c in clips],
-        motion=[clip_actions(c, codec).float().clamp(0, 1) for c in clips],
-        positions=[clip_positions(c, rig).float().flatten(1) for c in clips],
-    )
+    images = [Mirror(rig).clip(c) for c in clips] if mirror else []
+    # The codec's ranges cover the mirrored poses too, so their actions stay inside [0, 1].
+    codec = fitted_codec(rig, torch.cat([c.rotations[:, rig.action_joints] for c in clips + images]))
+
+    def tensors(source: list[Clip], data: Dataset) -> TrainingClips:
+        return TrainingClips(
+            rig=rig,
+            codec=codec,
+            dataset=data,
+            by_type={t: [i for i, c in enumerate(source) if c.type == t] for t in ("point", "wave")},
+            objective=[clip_objective(rig, c).float() for c in source],
+            motion=[clip_actions(c, codec).float().clamp(0, 1) for c in source],
+            positions=[clip_positions(c, rig).float().flatten(1) for c in source],
+        )
+
+    out = tensors(clips, replace(dataset, train=clips))
+    if mirror:
+        out.mirrored = tensors(images, replace(dataset, train=images))
+    return out
 
 
 @dataclass
@@ -91,6 +107,9 @@ class Trainer:
         self.agent = Agent(config.model, config.variant)
         self.env = FKEnvironment(data.rig, data.codec)
         self.optimizer = torch.optim.Adam(self.agent.parameters(), lr=config.learning_rate)
+        # The weights evaluation and export use: a moving average of the agent's (see config).
+        self.averaged = copy.deepcopy(self.agent) if config.ema_decay > 0 else None
+        self.updates = 0
         total = config.epochs * config.updates_per_epoch
         decay = (
             (lambda k: 0.05 + 0.95 * 0.5 * (1 + math.cos(math.pi * min(k, total) / total)))
@@ -99,6 +118,8 @@ class Trainer:
         )
         self.scheduler = torch.optim.lr_scheduler.LambdaLR(self.optimizer, decay)
         self.buffer = EpisodeBuffer()
+        self.mirror = Mirror(data.rig) if config.mirror else None
+        self.draw_queue: dict[str, list[int]] = {}
         self.epoch = 0
         self.history = History()
         self.meta: dict = {}
@@ -109,12 +130,33 @@ class Trainer:
             kinds = ["point", "wave"]
         else:
             kinds = [self.config.mode]
-        return [
-            self.data.by_type[k][
-                int(torch.randint(len(self.data.by_type[k]), (1,), generator=self.generator))
-            ]
-            for k in kinds
-        ]
+        return [self.draw_clip(k) for k in kinds]
+
+    def draw_clip(self, kind: str) -> int:
+        clips = self.data.by_type[kind]
+        if self.config.draw == "random":
+            return clips[int(torch.randint(len(clips), (1,), generator=self.generator))]
+        queue = self.draw_queue.setdefault(kind, [])
+        if not queue:
+            queue.extend(clips[i] for i in torch.randperm(len(clips), generator=self.generator).tolist())
+        return queue.pop(0)
+
+    def mirrored(self, episode: Episode, index: int) -> Episode:
+        """The episode with the other arm: the mirror of the agent's actions and descriptions,
+        paired with the mirrored clip's objective and motion. Its stored recurrent states are
+        the original's, never used: burn-in recomputes every chunk's start state."""
+        image, codec, mirror = self.data.mirrored, self.data.codec, self.mirror
+        assert image is not None and mirror is not None
+        rotations = mirror.action_rotations(codec.decode(episode.action.double()))
+        return Episode(
+            image.dataset.train[index].name,
+            image.objective[index],
+            codec.encode(rotations).float().clamp(0, 1),
+            mirror.description(episode.real),
+            image.motion[index],
+            episode.start,
+            image.positions[index],
+        )
 
     @torch.no_grad()
     def rollout(self, index: int) -> Episode:
@@ -201,13 +243,36 @@ class Trainer:
             )
         self.optimizer.zero_grad()
         loss.backward()
-        torch.nn.utils.clip_grad_norm_(agent.parameters(), c.grad_clip)
+        grad_norm = torch.nn.utils.clip_grad_norm_(agent.parameters(), c.grad_clip)
         self.optimizer.step()
         self.scheduler.step()
+        self.updates += 1
+        self.average()
         return {
             k: float(v.detach())
-            for k, v in (("loss", loss), ("L1", l1), ("L2", kl), ("L3", l3), ("nll", nll))
+            for k, v in (
+                ("loss", loss),
+                ("L1", l1),
+                ("L2", kl),
+                ("L3", l3),
+                ("nll", nll),
+                ("grad_norm", grad_norm),
+            )
         }
+
+    @torch.no_grad()
+    def average(self) -> None:
+        if self.averaged is None:
+            return
+        # A shorter horizon over the first updates, so the average does not start at random weights.
+        decay = min(self.config.ema_decay, (1 + self.updates) / (10 + self.updates))
+        for avg, live in zip(self.averaged.parameters(), self.agent.parameters(), strict=True):
+            avg.lerp_(live, 1.0 - decay)
+
+    @property
+    def final_agent(self) -> Agent:
+        """The agent to evaluate and export."""
+        return self.averaged if self.averaged is not None else self.agent
 
     @torch.no_grad()
     def burn_in(self, chunk, supervised: bool) -> tuple[BehaviourState, torch.Tensor, torch.Tensor]:
@@ -243,7 +308,10 @@ class Trainer:
     def run_epoch(self) -> dict[str, float]:
         for index in self.draw_clips():
             # The supervised ablation stores the same episodes but learns from the clip alone.
-            self.buffer.add(self.rollout(index))
+            episode = self.rollout(index)
+            self.buffer.add(episode)
+            if self.mirror is not None:
+                self.buffer.add(self.mirrored(episode, index))
             self.history.episodes += 1
         totals: dict[str, float] = {}
         for _ in range(self.config.updates_per_epoch):
@@ -259,11 +327,14 @@ class Trainer:
             "config": self.config.to_dict(),
             "epoch": self.epoch,
             "agent": self.agent.state_dict(),
+            "averaged": self.averaged.state_dict() if self.averaged is not None else None,
+            "updates": self.updates,
             "optimizer": self.optimizer.state_dict(),
             "scheduler": self.scheduler.state_dict(),
             "generator": self.generator.get_state(),
             "torch_rng": torch.get_rng_state(),
             "buffer": self.buffer.episodes,
+            "draw_queue": self.draw_queue,
             "history": asdict(self.history),
             "codec_ranges": self.data.codec.ranges,
             "meta": self.meta,
@@ -272,11 +343,15 @@ class Trainer:
     def load_state_dict(self, state: dict) -> None:
         self.epoch = state["epoch"]
         self.agent.load_state_dict(state["agent"])
+        if self.averaged is not None:
+            self.averaged.load_state_dict(state["averaged"])
+        self.updates = state.get("updates", 0)
         self.optimizer.load_state_dict(state["optimizer"])
         self.scheduler.load_state_dict(state["scheduler"])
         self.generator.set_state(state["generator"])
         torch.set_rng_state(state["torch_rng"])
         self.buffer.episodes = state["buffer"]
+        self.draw_queue = state.get("draw_queue", {})
         self.history = History(**state["history"])
 
     def save(self, out: Path) -> None:
@@ -309,7 +384,7 @@ def train(
         torch.set_num_threads(config.threads)
     rig = load_rig()
     dataset = load_dataset(data_dir, rig)
-    data = prepare(dataset, rig, config.mode)
+    data = prepare(dataset, rig, config.mode, mirror=config.mirror)
     trainer = Trainer(config, data)
     trainer.meta = {
         "command": "python -m rlanimate.train " + " ".join(command or []),
@@ -349,7 +424,7 @@ def train(
         trainer.history.wall_s += time.perf_counter() - started
         if eval_every and (trainer.epoch % eval_every == 0 or trainer.epoch == config.epochs):
             scores = {
-                split: evaluate_clips(trainer.agent, trainer.env, rig, clips, config.mode).means
+                split: evaluate_clips(trainer.final_agent, trainer.env, rig, clips, config.mode).means
                 for split, clips in (("test", dataset.test), ("seen", dataset.seen))
             }
             trainer.history.scores.append({"epoch": trainer.epoch, **scores})
@@ -368,7 +443,8 @@ def prepare_from_checkpoint(state: dict, run: Path) -> tuple[Agent, Rig, ActionC
     neutral = rig.neutral[rig.action_joints]
     codec = ActionCodec(rig.action_joints, neutral, state["codec_ranges"])
     agent = Agent(config.model, config.variant)
-    agent.load_state_dict(state["agent"])
+    # The averaged weights where the run kept them (config.ema_decay), else the last ones.
+    agent.load_state_dict(state.get("averaged") or state["agent"])
     history = History(**state["history"])
     meta = state.get("meta", {})
     training = {
@@ -398,19 +474,35 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--lr", type=float, help="Adam learning rate")
     p.add_argument("--threads", type=int, help="torch CPU threads")
     p.add_argument("--position-weight", type=float, help="weight of L3 on joint positions through FK")
-    p.add_argument("--lr-decay", action="store_true", default=None, help="cosine learning-rate decay")
     p.add_argument(
-        "--size", choices=("full", "tiny"), default="full", help="tiny: small models for smoke runs"
+        "--lr-decay",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="cosine learning-rate decay to 5%% over the run (default on)",
+    )
+    p.add_argument(
+        "--no-mirror",
+        dest="mirror",
+        action="store_false",
+        default=None,
+        help="do not add each episode's mirror image (the other arm) to the buffer",
+    )
+    p.add_argument(
+        "--ema-decay", type=float, help="decay of the weights' moving average (0: the last weights)"
+    )
+    p.add_argument("--draw", choices=DRAWS, help="how each epoch's clips are drawn (default shuffled)")
+    p.add_argument(
+        "--size",
+        choices=tuple(SIZES),
+        default="full",
+        help="model sizes: full (h, g 128; MLPs 256), compact (h, g 64; MLPs 128: a quarter of the "
+        "arithmetic per step, for many agents a frame), tiny (smoke runs)",
     )
     p.add_argument("--eval-every", type=int, default=1)
     p.add_argument("--resume", action="store_true")
     args = p.parse_args(argv)
     default_epochs = 100 if args.mode == "both" else 50
-    model = (
-        ModelConfig()
-        if args.size == "full"
-        else ModelConfig(task_size=16, behaviour_size=16, stochastic_size=4, hidden_size=32)
-    )
+    model = SIZES[args.size]
     overrides = {
         k: v
         for k, v in (
@@ -421,6 +513,9 @@ def main(argv: list[str] | None = None) -> int:
             ("threads", args.threads),
             ("position_weight", args.position_weight),
             ("lr_decay", args.lr_decay),
+            ("mirror", args.mirror),
+            ("draw", args.draw),
+            ("ema_decay", args.ema_decay),
         )
         if v is not None
     }
