@@ -290,6 +290,15 @@ export class AgentPool {
     return this.buf.action_prev;
   }
 
+  /**
+   * @internal for the benchmark: the onnxruntime calls of one step on the current inputs, with
+   * no state, pose or event updated (what the models cost, apart from the JavaScript around them).
+   */
+  async inferOnly(): Promise<void> {
+    const r = await this.infer();
+    for (const t of [r.h, r.g, r.z, r.alpha, r.beta]) t.dispose();
+  }
+
   /** h, g, z, alpha and beta for the batch: one fused call, or the three models in turn. */
   private async infer(): Promise<Record<'h' | 'g' | 'z' | 'alpha' | 'beta', ort.Tensor>> {
     const s = this.models.sessions;

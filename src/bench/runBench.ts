@@ -19,6 +19,8 @@ export interface BenchResult {
   node: string;
   /** Fused step model (one onnxruntime call a frame), by pool size. */
   agentStep: Record<string, Timing & { perAgentMedian: number }>;
+  /** The onnxruntime call alone, by pool size: the rest of a step is codec, FK and layers. */
+  modelCall: Record<string, Timing>;
   /** The same with the three model files (three calls a frame), one agent. */
   agentStepThreeFiles: Timing | null;
   binding: Timing;
@@ -29,6 +31,7 @@ export interface BenchResult {
 
 export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise<BenchResult> {
   const agentStep: BenchResult['agentStep'] = {};
+  const modelCall: BenchResult['modelCall'] = {};
   const timeSteps = async (n: number, fused: boolean) => {
     const pool = await AgentPool.load(read, rig, { size: n, fused });
     const restart = () =>
@@ -43,6 +46,7 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
         restart();
         await pool.step();
       }),
+      modelCall: await timeAsync(runs, 100, () => pool.inferOnly()),
     };
   };
   let fusedModel = false;
@@ -50,6 +54,7 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
     const r = await timeSteps(n, true);
     fusedModel = r.fusedModel;
     agentStep[String(n)] = { ...r.timing, perAgentMedian: r.timing.median / n };
+    modelCall[String(n)] = r.modelCall;
   }
   // The baseline for the fused model, in the same run.
   const agentStepThreeFiles = fusedModel ? (await timeSteps(1, false)).timing : null;
@@ -101,6 +106,7 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
     machine: `${cpu[0]?.model ?? 'unknown CPU'} x${cpu.length}`,
     node: process.version,
     agentStep,
+    modelCall,
     agentStepThreeFiles,
     binding: bindingTime,
     learnedFrame,
@@ -117,6 +123,9 @@ export function formatBench(r: BenchResult): string {
     ...Object.entries(r.agentStep).map(
       ([n, t]) =>
         `agent step, ${n.padStart(2)} agents${r.agentStepThreeFiles ? ' (fused step model)' : ''}: ${ms(t)}; ${t.perAgentMedian.toFixed(3)} ms per agent`,
+    ),
+    ...Object.entries(r.modelCall).map(
+      ([n, t]) => `  of which the onnxruntime call, ${n.padStart(2)} agents: ${ms(t)}`,
     ),
     ...(r.agentStepThreeFiles
       ? [`agent step,  1 agent, three model files (no fused step): ${ms(r.agentStepThreeFiles)}`]

@@ -138,8 +138,10 @@ describe('rlanimate dataset, eval and bench', () => {
     expect(r.status).toBe(0);
     const out = JSON.parse(r.stdout);
     expect(Object.keys(out.agentStep)).toEqual(['1', '8', '64']);
+    expect(Object.keys(out.modelCall)).toEqual(['1', '8', '64']);
     for (const t of [
       ...Object.values(out.agentStep),
+      ...Object.values(out.modelCall),
       out.binding,
       out.mixerFrame,
       out.learnedFrame,
