@@ -16,10 +16,12 @@ LEGACY = {"mirror": False, "draw": "random", "ema_decay": 0.0}
 
 @dataclass(frozen=True)
 class ModelConfig:
-    task_size: int = 128  # h, the deterministic task state (f1)
-    behaviour_size: int = 128  # g, the deterministic part of the behaviour state (f2)
+    # The shipped agent's sizes ("compact" in train.py's --size): a quarter of the arithmetic of
+    # "full" per step, so 64 agents step within 2 ms, and it held out better in our runs.
+    task_size: int = 64  # h, the deterministic task state (f1)
+    behaviour_size: int = 64  # g, the deterministic part of the behaviour state (f2)
     stochastic_size: int = 16  # z, the Gaussian part of the behaviour state
-    hidden_size: int = 256  # MLP width of the portrayal, prior, posterior and animation heads
+    hidden_size: int = 128  # MLP width of the portrayal, prior, posterior and animation heads
     min_std: float = 0.1
 
 
@@ -28,7 +30,7 @@ class TrainConfig:
     variant: str = "rlanimate"
     mode: str = "both"
     epochs: int = 100  # one episode per behaviour per epoch: 200 sample episodes for both
-    updates_per_epoch: int = 40  # T
+    updates_per_epoch: int = 60  # T
     chunks: int = 16  # C
     chunk_length: int = 40  # L
     learning_rate: float = 1e-3

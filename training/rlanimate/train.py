@@ -34,8 +34,8 @@ from .rig import Rig, load_rig
 
 CHECKPOINT = "checkpoint.pt"
 SIZES = {
-    "full": ModelConfig(),
-    "compact": ModelConfig(task_size=64, behaviour_size=64, stochastic_size=16, hidden_size=128),
+    "full": ModelConfig(task_size=128, behaviour_size=128, stochastic_size=16, hidden_size=256),
+    "compact": ModelConfig(),
     "tiny": ModelConfig(task_size=16, behaviour_size=16, stochastic_size=4, hidden_size=32),
 }
 
@@ -494,7 +494,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--size",
         choices=tuple(SIZES),
-        default="full",
+        default="compact",
         help="model sizes: full (h, g 128; MLPs 256), compact (h, g 64; MLPs 128: a quarter of the "
         "arithmetic per step, for many agents a frame), tiny (smoke runs)",
     )
