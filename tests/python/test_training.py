@@ -181,3 +181,8 @@ def test_report_writes_tables_figures_and_duration_curve(procedural_dataset, tmp
     text = (tmp_path / "report" / "report.md").read_text()
     assert "Table 3, held-out test set" in text and "rlanimate (both)" in text
     assert not list((tmp_path / "report").glob("*.tmp*"))
+    # Two runs of one variant and mode are told apart by their folders.
+    other = {**result, "run": str(tmp_path / "other")}
+    write_report([result, other], tmp_path / "two", procedural_dataset)
+    text = (tmp_path / "two" / "report.md").read_text()
+    assert "| rlanimate (both, run) |" in text and "| rlanimate (both, other) |" in text

@@ -74,11 +74,19 @@ def _row(r: dict, split: str) -> str:
     err = r[split].get("point", {}).get("pointing_error_deg_median")
     cells.append("–" if err is None else f"{err:.1f}")
     cells.append(f"{r[split].get('both', {}).get('jerk', float('nan')):.1f}")
-    return f"| {r['variant']} ({r['mode']}) | " + " | ".join(cells) + " |"
+    return f"| {r['label']} | " + " | ".join(cells) + " |"
+
+
+def _label(results: list[dict]) -> None:
+    """Each row's name: variant and mode, with the run's folder where two runs share those."""
+    names = [f"{r['variant']} ({r['mode']})" for r in results]
+    for r, name in zip(results, names, strict=True):
+        r["label"] = name if names.count(name) == 1 else f"{name[:-1]}, {Path(r['run']).name})"
 
 
 def write_report(results: list[dict], out: Path, data_dir: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
+    _label(results)
     head = "| agent | wave score | wave smooth. | point score | point smooth. | both score | both smooth. | median pointing error (deg) | wrist jerk (m/s³) |\n|---|---|---|---|---|---|---|---|---|"
     lines = [f"# RLAnimate evaluation: {data_dir}", "", "## Table 3, held-out test set", "", head]
     lines += [_row(r, "test") for r in results]
@@ -92,16 +100,16 @@ def write_report(results: list[dict], out: Path, data_dir: Path) -> None:
         "|---|---|---|---|",
     ]
     lines += [
-        f"| {r['variant']} ({r['mode']}) | {r['training']['sampleEpisodes']} | {r['training']['wallTimeS']} | `{r['training']['command']}` |"
+        f"| {r['label']} | {r['training']['sampleEpisodes']} | {r['training']['wallTimeS']} | `{r['training']['command']}` |"
         for r in results
     ]
     lines += ["", "## Duration flexibility (smoothness of held-out portrayals at a scaled length)", ""]
     for r in results:
         rng = r["durationRange"]
         lines.append(
-            f"- {r['variant']} ({r['mode']}): smoothness >= {THRESHOLD} from {rng[0]}x to {rng[1]}x"
+            f"- {r['label']}: smoothness >= {THRESHOLD} from {rng[0]}x to {rng[1]}x"
             if rng
-            else f"- {r['variant']} ({r['mode']}): below {THRESHOLD} at every scale"
+            else f"- {r['label']}: below {THRESHOLD} at every scale"
         )
     lines += ["", "![Figure 4](figure4.png)", "", "![Duration](duration.png)", ""]
     _atomic_text(out / "report.md", "\n".join(lines))
@@ -115,7 +123,7 @@ def write_report(results: list[dict], out: Path, data_dir: Path) -> None:
                 epochs,
                 [h[split]["both"]["score"] for h in r["history"]],
                 style,
-                label=f"{r['variant']} {split}",
+                label=f"{r['label']} {split}",
             )
     ax.set_xlabel("epoch")
     ax.set_ylabel("score")
@@ -130,7 +138,7 @@ def write_report(results: list[dict], out: Path, data_dir: Path) -> None:
             [c["scale"] for c in r["duration"]],
             [c.get("both", np.nan) for c in r["duration"]],
             marker="o",
-            label=r["variant"],
+            label=r["label"],
         )
     ax.axhline(THRESHOLD, color="0.5", ls=":", label=f"{THRESHOLD}")
     ax.set_xlabel("length / class mean length")
