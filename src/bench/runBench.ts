@@ -49,6 +49,15 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
       modelCall: await timeAsync(runs, 100, () => pool.inferOnly()),
     };
   };
+  // The process's first seconds of onnxruntime calls carry a tail of their own (V8 tiers the
+  // wasm code up in the background): step one throwaway pool through them first, so every block
+  // below measures the steady state, the first one included.
+  const warm = await AgentPool.load(read, rig, { size: 1 });
+  for (const started = performance.now(); performance.now() - started < 3000;) {
+    if (!warm.agents[0].busy)
+      warm.agents[0].wave({ arm: 'right', exaggeration: 0.5, frames: 3000 });
+    await warm.step();
+  }
   let fusedModel = false;
   for (const n of [1, 8, 64]) {
     const r = await timeSteps(n, true);

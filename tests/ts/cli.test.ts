@@ -114,7 +114,8 @@ describe('rlanimate dataset, eval and bench', () => {
     expect(cli('dataset', '--source', 'elsewhere', '--out', data).stderr).toMatch(
       /--source elsewhere: no such folder \(or use 'procedural'\)/,
     );
-  });
+    // It also draws two contact sheets through Python: seconds alone, far more on a busy machine.
+  }, 180_000);
   it('eval scores every clip, gives means per behaviour, and names the clips it cannot evaluate', () => {
     const bad = file('bad-clip.json', { format: 'rlanimate-clip', version: 1 });
     const r = cli('eval', '--models', tiny, '--clips', data, '--clips', bad, '--json');
