@@ -1,10 +1,11 @@
 /**
- * How well can any model score on the procedural held-out clips? Each held-out clip's style
- * (timing, overshoot, lean, ...) is drawn at random, and the objective does not carry it. This
- * portrays each test objective with K other styles (the generator with other seeds), stretched to
- * the clip's length as the t/N objective does, and scores (a) each such clip and (b) their
- * per-frame median (the best an L1 score can expect from a model that knows everything but the
- * style) against the held-out clip.
+ * How far apart are two styles of one objective, on the procedural held-out clips? Each clip's
+ * style (timing, overshoot, lean, ...) is drawn at random. This portrays each test objective with
+ * K other styles (the generator with other seeds), stretched to the clip's length, and scores
+ * (a) each such clip and (b) their per-frame median against the held-out clip. Not a ceiling: the
+ * clip's length N is in the objective (t/N) and tells some of its style (a wave's tempo and cycle
+ * count go with its length), which stretching other styles to N throws away; the shipped agent's
+ * waves score above (b).
  *
  * Run: npx tsx scripts/style_ceiling.ts [--samples 20] [--seed 1]
  */
