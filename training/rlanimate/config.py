@@ -54,7 +54,7 @@ class TrainConfig:
     # (Polyak averaging; 0 = the last weights): scores then drift less from epoch to epoch.
     ema_decay: float = 0.997
     seed: int = 1
-    threads: int = 2
+    threads: int = 1  # the compact model trains faster on one torch thread (760 s) than on two (1046 s)
     model: ModelConfig = ModelConfig()
 
     def __post_init__(self) -> None:
