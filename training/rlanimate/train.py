@@ -69,7 +69,8 @@ def prepare(dataset: Dataset, rig: Rig, mode: str, mirror: bool = False) -> Trai
     clips = [c for c in dataset.train if mode == "both" or c.type == mode]
     if not clips:
         raise ValueError(f"the dataset at {dataset.root} has no training clips for mode {mode!r}")
-    images = [Mirror(rig).clip(c) for c in clips] if mirror else []
+    mirrors = Mirror(rig)
+    images = [mirrors.clip(c) for c in clips] if mirror else []
     # The codec's ranges cover the mirrored poses too, so their actions stay inside [0, 1].
     codec = fitted_codec(rig, torch.cat([c.rotations[:, rig.action_joints] for c in clips + images]))
 
