@@ -125,3 +125,25 @@ def test_evaluation_and_export_use_the_averaged_weights(procedural_dataset, tmp_
     assert plain.final_agent is plain.agent and plain.averaged is None
     with pytest.raises(ValueError, match="ema_decay must be in"):
         TrainConfig(ema_decay=1.0)
+
+
+def test_position_loss_compares_each_pose_with_its_own_frame(procedural_dataset):
+    data = train_mod.prepare(load_dataset(procedural_dataset, RIG), RIG, "both")
+    env = train_mod.FKEnvironment(RIG, data.codec)
+    clips = (0, data.by_type["wave"][0])  # a point and a wave, mid-gesture: [2, 30, 45]
+    motion = torch.stack([data.motion[i][15:45] for i in clips])
+    positions = torch.stack([data.positions[i][15:45] for i in clips])
+    # The clips' own actions reach the clips' positions (to float rounding) ...
+    assert float(train_mod.position_loss(env, motion, positions, 0.01)) < 1e-6
+    # ... and the same poses a few frames out of step, or paired with the other clip, do not.
+    assert float(train_mod.position_loss(env, motion.roll(10, dims=1), positions, 0.01)) > 0.01
+    assert float(train_mod.position_loss(env, motion.flip(0), positions, 0.01)) > 0.01
+
+
+def test_position_weight_adds_the_term_and_is_off_by_default(procedural_dataset, tmp_path):
+    on = train_mod.train(
+        procedural_dataset, tmp_path / "on", tiny(epochs=1, position_weight=1.0), progress=False, eval_every=0
+    )
+    off = train_mod.train(procedural_dataset, tmp_path / "off", tiny(epochs=1), progress=False, eval_every=0)
+    assert on.history.losses[0]["pos"] > 0 and off.history.losses[0]["pos"] == 0
+    assert TrainConfig().position_weight == 0.0

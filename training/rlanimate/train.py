@@ -51,6 +51,13 @@ def beta_nll(alpha: torch.Tensor, beta: torch.Tensor, x: torch.Tensor) -> torch.
     return -((alpha - 1) * torch.log(x) + (beta - 1) * torch.log1p(-x) - log_b)
 
 
+def position_loss(env: FKEnvironment, actions: torch.Tensor, positions: torch.Tensor, delta: float):
+    """Huber loss (in units of delta) between the joint positions FK gives for actions [C, L, 45]
+    and the clips' positions [C, L, 30], over all C * L poses in one batched FK pass."""
+    got = env.describe(actions.reshape(-1, actions.shape[-1]))[:, 12:]
+    return F.huber_loss(got, positions.reshape(got.shape), delta=delta) / delta
+
+
 @dataclass
 class TrainingClips:
     """The clips a run learns from, as tensors, with the codec fitted on them."""
@@ -199,7 +206,7 @@ class Trainer:
             a_prev = chunk.motion_prev if supervised else chunk.action_prev
             d_prev = chunk.real_prev
         l3 = kl = nll = pos = torch.zeros(())
-        use_positions = c.position_weight > 0
+        actions: list[torch.Tensor] = []
         length = chunk.objective.shape[1]
         for t in range(length):
             noise = torch.randn(chunk.objective.shape[0], c.model.stochastic_size, generator=self.generator)
@@ -220,17 +227,18 @@ class Trainer:
                 out.step.posterior.mean, out.step.posterior.std, out.step.prior.mean, out.step.prior.std
             ).mean()
             kl = kl + torch.clamp(step_kl, min=c.kl_free_nats)
-            if use_positions:
-                # The same L3 on the pose's joint positions, backpropagated through FK.
-                got = env.describe(out.action)[:, 12:]
-                want = chunk.motion_positions[:, t]
-                pos = pos + F.huber_loss(got, want, delta=c.position_delta) / c.position_delta
+            actions.append(out.action)
             state = out.step.state
             # Teacher forcing for the supervised ablation; the agent's own actions otherwise, so
             # L3's gradient flows back through the rollout (and through d_t into the portrayal).
             a_prev = m if supervised else out.action
             d_prev = out.real
-        l3, kl, nll, pos = l3 / length, kl / length, nll / length, pos / length
+        l3, kl, nll = l3 / length, kl / length, nll / length
+        if c.position_weight > 0:
+            # L3 on the pose's joint positions too, backpropagated through FK: the metrics are
+            # in positions, where an action error near the shoulder moves the whole arm. The
+            # loop never feeds these positions back, so one FK pass over every step suffices.
+            pos = position_loss(env, torch.stack(actions, 1), chunk.motion_positions, c.position_delta)
         l1 = F.mse_loss(agent.portrayal(chunk.objective), chunk.real)
         if supervised:
             loss = l3 + c.beta_nll_weight * nll
@@ -257,6 +265,7 @@ class Trainer:
                 ("L2", kl),
                 ("L3", l3),
                 ("nll", nll),
+                ("pos", pos),
                 ("grad_norm", grad_norm),
             )
         }
