@@ -208,6 +208,8 @@ class Trainer:
         l3 = kl = nll = pos = torch.zeros(())
         actions: list[torch.Tensor] = []
         length = chunk.objective.shape[1]
+        # d_t depends on the objective alone: one portrayal call for the whole chunk (L1 uses it too).
+        portrayed = agent.portrayal(chunk.objective)
         for t in range(length):
             noise = torch.randn(chunk.objective.shape[0], c.model.stochastic_size, generator=self.generator)
             out = agent_step(
@@ -219,6 +221,7 @@ class Trainer:
                 d_prev,
                 noise,
                 describe=c.variant == "single-state",
+                portrayed=portrayed[:, t],
             )
             m = chunk.motion[:, t]
             l3 = l3 + F.huber_loss(out.action, m, delta=c.huber_delta, reduction="mean") / c.huber_delta
@@ -239,7 +242,7 @@ class Trainer:
             # in positions, where an action error near the shoulder moves the whole arm. The
             # loop never feeds these positions back, so one FK pass over every step suffices.
             pos = position_loss(env, torch.stack(actions, 1), chunk.motion_positions, c.position_delta)
-        l1 = F.mse_loss(agent.portrayal(chunk.objective), chunk.real)
+        l1 = F.mse_loss(portrayed, chunk.real)
         if supervised:
             loss = l3 + c.beta_nll_weight * nll
         else:
@@ -294,6 +297,7 @@ class Trainer:
         a = env.neutral_action.expand(n, -1)
         d = env.neutral_description.expand(n, -1)
         zero = torch.zeros(n, self.config.model.stochastic_size)
+        portrayed = agent.portrayal(chunk.prefix_objective)
         for t in range(chunk.prefix_objective.shape[1]):
             live = (chunk.offset > t)[:, None]
             if not bool(live.any()):
@@ -307,6 +311,7 @@ class Trainer:
                 d,
                 zero,
                 describe=self.config.variant == "single-state",
+                portrayed=portrayed[:, t],
             )
             state = BehaviourState(
                 *(torch.where(live, new, old) for new, old in zip(out.step.state, state, strict=True))
