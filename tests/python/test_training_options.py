@@ -127,17 +127,44 @@ def test_evaluation_and_export_use_the_averaged_weights(procedural_dataset, tmp_
         TrainConfig(ema_decay=1.0)
 
 
-def test_position_loss_compares_each_pose_with_its_own_frame(procedural_dataset):
+def test_pose_losses_compare_each_pose_with_its_own_frame(procedural_dataset):
     data = train_mod.prepare(load_dataset(procedural_dataset, RIG), RIG, "both")
     env = train_mod.FKEnvironment(RIG, data.codec)
     clips = (0, data.by_type["wave"][0])  # a point and a wave, mid-gesture: [2, 30, 45]
     motion = torch.stack([data.motion[i][15:45] for i in clips])
     positions = torch.stack([data.positions[i][15:45] for i in clips])
-    # The clips' own actions reach the clips' positions (to float rounding) ...
-    assert float(train_mod.position_loss(env, motion, positions, 0.01)) < 1e-6
+
+    def losses(m):
+        return [float(x) for x in train_mod.pose_losses(env, m, positions, 0.01, 0.02)]
+
+    # The clips' own actions reach the clips' positions and hand directions (to float rounding) ...
+    assert max(losses(motion)) < 1e-6
     # ... and the same poses a few frames out of step, or paired with the other clip, do not.
-    assert float(train_mod.position_loss(env, motion.roll(10, dims=1), positions, 0.01)) > 0.01
-    assert float(train_mod.position_loss(env, motion.flip(0), positions, 0.01)) > 0.01
+    assert min(losses(motion.roll(10, dims=1))) > 0.01
+    assert min(losses(motion.flip(0))) > 0.01
+
+
+def test_aim_term_measures_the_hand_direction_alone():
+    x = torch.zeros(1, 10, 3)
+    x[0, [3, 8], 2] = 0.5  # wrists 0.5 m forward, index bases 0.1 m beyond them
+    x[0, [4, 9], 2] = 0.6
+    moved, turned = x.clone(), x.clone()
+    moved[0, [3, 4], 1] += 0.1  # the left hand carried 10 cm up: same direction
+    turned[0, 4, 0] += 0.1  # the left index base swung 45 degrees sideways
+
+    class Identity:
+        @staticmethod
+        def describe(a):
+            return torch.cat((torch.zeros(a.shape[0], 12), a), -1)
+
+    def losses(got):
+        return [float(v) for v in train_mod.pose_losses(Identity, got.reshape(1, 1, 30), x, 0.01, 0.02)]
+
+    assert losses(moved)[0] > 0 and losses(moved)[1] < 1e-9
+    pos, aim = losses(turned)
+    # One of the six unit-vector components changes by sin 45, another by 1 - cos 45.
+    expected = ((2**-0.5 - 0.01) + (1 - 2**-0.5 - 0.01)) / 6  # Huber past delta, in units of delta
+    assert pos > 0 and aim == pytest.approx(expected, rel=1e-5)
 
 
 def test_position_weight_adds_the_term_and_is_off_by_default(procedural_dataset, tmp_path):
@@ -146,4 +173,5 @@ def test_position_weight_adds_the_term_and_is_off_by_default(procedural_dataset,
     )
     off = train_mod.train(procedural_dataset, tmp_path / "off", tiny(epochs=1), progress=False, eval_every=0)
     assert on.history.losses[0]["pos"] > 0 and off.history.losses[0]["pos"] == 0
-    assert TrainConfig().position_weight == 0.0
+    assert on.history.losses[0]["aim"] > 0  # reported whenever FK runs; weighted 0 here
+    assert TrainConfig().position_weight == 0.0 and TrainConfig().aim_weight == 0.0

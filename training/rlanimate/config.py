@@ -42,6 +42,8 @@ class TrainConfig:
     beta_nll_weight: float = 0.001  # fits the Beta's concentration; L3 only fits its mean
     position_weight: float = 0.0  # L3 also on joint positions through FK (metres), 0 = off
     position_delta: float = 0.01  # Huber threshold of that term, metres
+    aim_weight: float = 0.0  # L3 also on the hands' directions (wrist to index) through FK, 0 = off
+    aim_delta: float = 0.02  # Huber threshold of that term, on unit vectors (about 1.1 degrees)
     burn_in: bool = True  # re-run each chunk's prefix with the current model to get its start state
     lr_decay: bool = True  # cosine decay of the learning rate to 5% over the run (late epochs settle)
     # Each episode also enters the buffer mirrored (the other arm): twice the clips' coverage of

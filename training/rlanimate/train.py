@@ -51,11 +51,26 @@ def beta_nll(alpha: torch.Tensor, beta: torch.Tensor, x: torch.Tensor) -> torch.
     return -((alpha - 1) * torch.log(x) + (beta - 1) * torch.log1p(-x) - log_b)
 
 
-def position_loss(env: FKEnvironment, actions: torch.Tensor, positions: torch.Tensor, delta: float):
-    """Huber loss (in units of delta) between the joint positions FK gives for actions [C, L, 45]
-    and the clips' positions [C, L, 30], over all C * L poses in one batched FK pass."""
-    got = env.describe(actions.reshape(-1, actions.shape[-1]))[:, 12:]
-    return F.huber_loss(got, positions.reshape(got.shape), delta=delta) / delta
+# Wrist and index base of each side among the 10 description joints (metrics.py's order).
+_WRISTS, _INDEXES = [3, 8], [4, 9]
+
+
+def pose_losses(
+    env: FKEnvironment, actions: torch.Tensor, positions: torch.Tensor, delta: float, aim_delta: float
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """Two Huber losses (each in units of its delta) between the poses FK gives for actions
+    [C, L, 45] and the clips' joint positions [C, L, 30], over all C * L poses in one FK pass:
+    on the joint positions (metres), and on the hands' directions (wrist to index base, unit
+    vectors), which the pointing error measures and a position loss weighs as a centimetre."""
+    got = env.describe(actions.reshape(-1, actions.shape[-1]))[:, 12:].reshape(-1, 10, 3)
+    want = positions.reshape(got.shape)
+    pos = F.huber_loss(got, want, delta=delta) / delta
+
+    def hands(x: torch.Tensor) -> torch.Tensor:
+        return F.normalize(x[:, _INDEXES] - x[:, _WRISTS], dim=-1)
+
+    aim = F.huber_loss(hands(got), hands(want), delta=aim_delta) / aim_delta
+    return pos, aim
 
 
 @dataclass
@@ -205,7 +220,7 @@ class Trainer:
             state = chunk.start
             a_prev = chunk.motion_prev if supervised else chunk.action_prev
             d_prev = chunk.real_prev
-        l3 = kl = nll = pos = torch.zeros(())
+        l3 = kl = nll = pos = aim = torch.zeros(())
         actions: list[torch.Tensor] = []
         length = chunk.objective.shape[1]
         # d_t depends on the objective alone: one portrayal call for the whole chunk (L1 uses it too).
@@ -237,11 +252,13 @@ class Trainer:
             a_prev = m if supervised else out.action
             d_prev = out.real
         l3, kl, nll = l3 / length, kl / length, nll / length
-        if c.position_weight > 0:
+        if c.position_weight > 0 or c.aim_weight > 0:
             # L3 on the pose's joint positions too, backpropagated through FK: the metrics are
             # in positions, where an action error near the shoulder moves the whole arm. The
             # loop never feeds these positions back, so one FK pass over every step suffices.
-            pos = position_loss(env, torch.stack(actions, 1), chunk.motion_positions, c.position_delta)
+            pos, aim = pose_losses(
+                env, torch.stack(actions, 1), chunk.motion_positions, c.position_delta, c.aim_delta
+            )
         l1 = F.mse_loss(portrayed, chunk.real)
         if supervised:
             loss = l3 + c.beta_nll_weight * nll
@@ -252,6 +269,7 @@ class Trainer:
                 + l3
                 + c.beta_nll_weight * nll
                 + c.position_weight * pos
+                + c.aim_weight * aim
             )
         self.optimizer.zero_grad()
         loss.backward()
@@ -269,6 +287,7 @@ class Trainer:
                 ("L3", l3),
                 ("nll", nll),
                 ("pos", pos),
+                ("aim", aim),
                 ("grad_norm", grad_norm),
             )
         }
@@ -489,6 +508,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--lr", type=float, help="Adam learning rate")
     p.add_argument("--threads", type=int, help="torch CPU threads")
     p.add_argument("--position-weight", type=float, help="weight of L3 on joint positions through FK")
+    p.add_argument("--aim-weight", type=float, help="weight of L3 on the hands' directions through FK")
     p.add_argument(
         "--lr-decay",
         action=argparse.BooleanOptionalAction,
@@ -527,6 +547,7 @@ def main(argv: list[str] | None = None) -> int:
             ("learning_rate", args.lr),
             ("threads", args.threads),
             ("position_weight", args.position_weight),
+            ("aim_weight", args.aim_weight),
             ("lr_decay", args.lr_decay),
             ("mirror", args.mirror),
             ("draw", args.draw),
