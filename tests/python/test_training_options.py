@@ -167,11 +167,17 @@ def test_aim_term_measures_the_hand_direction_alone():
     assert pos > 0 and aim == pytest.approx(expected, rel=1e-5)
 
 
-def test_position_weight_adds_the_term_and_is_off_by_default(procedural_dataset, tmp_path):
-    on = train_mod.train(
-        procedural_dataset, tmp_path / "on", tiny(epochs=1, position_weight=1.0), progress=False, eval_every=0
+def test_pose_terms_are_on_by_default_and_switch_off(procedural_dataset, tmp_path):
+    on = train_mod.train(procedural_dataset, tmp_path / "on", tiny(epochs=1), progress=False, eval_every=0)
+    off = train_mod.train(
+        procedural_dataset,
+        tmp_path / "off",
+        tiny(epochs=1, position_weight=0.0, aim_weight=0.0),
+        progress=False,
+        eval_every=0,
     )
-    off = train_mod.train(procedural_dataset, tmp_path / "off", tiny(epochs=1), progress=False, eval_every=0)
-    assert on.history.losses[0]["pos"] > 0 and off.history.losses[0]["pos"] == 0
-    assert on.history.losses[0]["aim"] > 0  # reported whenever FK runs; weighted 0 here
-    assert TrainConfig().position_weight == 0.0 and TrainConfig().aim_weight == 0.0
+    assert on.history.losses[0]["pos"] > 0 and on.history.losses[0]["aim"] > 0
+    assert off.history.losses[0]["pos"] == 0 and off.history.losses[0]["aim"] == 0
+    # Runs saved before the direction term existed resume without it.
+    old = {k: v for k, v in TrainConfig().to_dict().items() if k != "aim_weight"}
+    assert TrainConfig.from_dict(old).aim_weight == 0.0

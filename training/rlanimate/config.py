@@ -11,7 +11,7 @@ VARIANTS: tuple[str, ...] = ("rlanimate", "single-state", "single-dynamics", "su
 MODES: tuple[str, ...] = ("point", "wave", "both")
 DRAWS: tuple[str, ...] = ("shuffled", "random")
 # What runs saved before a setting existed did: they resume and report as they ran.
-LEGACY = {"mirror": False, "draw": "random", "ema_decay": 0.0}
+LEGACY = {"mirror": False, "draw": "random", "ema_decay": 0.0, "aim_weight": 0.0}
 
 
 @dataclass(frozen=True)
@@ -40,10 +40,13 @@ class TrainConfig:
     kl_weight: float = 1.0
     description_weight: float = 10.0  # L1 weight (descriptions are in metres)
     beta_nll_weight: float = 0.001  # fits the Beta's concentration; L3 only fits its mean
-    position_weight: float = 0.0  # L3 also on joint positions through FK (metres), 0 = off
-    position_delta: float = 0.01  # Huber threshold of that term, metres
-    aim_weight: float = 0.0  # L3 also on the hands' directions (wrist to index) through FK, 0 = off
-    aim_delta: float = 0.02  # Huber threshold of that term, on unit vectors (about 1.1 degrees)
+    # L3 also on the poses FK reaches, one batched FK pass per update (train.pose_losses): on the
+    # joint positions, which the score measures, and on the hands' directions (wrist to index),
+    # which the pointing error measures. 0 turns a term off (the paper has neither).
+    position_weight: float = 3.0
+    position_delta: float = 0.01  # Huber threshold of the position term, metres
+    aim_weight: float = 0.1
+    aim_delta: float = 0.02  # Huber threshold of the direction term, on unit vectors (about 1.1 degrees)
     burn_in: bool = True  # re-run each chunk's prefix with the current model to get its start state
     lr_decay: bool = True  # cosine decay of the learning rate to 5% over the run (late epochs settle)
     # Each episode also enters the buffer mirrored (the other arm): twice the clips' coverage of
