@@ -31,10 +31,7 @@ def agent_step(
     """One step of Algorithm 1's inner loop (lines 10-13): update h_t from o_t, infer the
     behaviour posterior from the self-description d_t, generate a_t, collect d'_t.
     `portrayed` is d_t where the caller computed the portrayal for many steps at once."""
-    if portrayed is not None and agent.variant != "single-state":
-        posterior_input = portrayed
-    else:
-        posterior_input = agent.posterior_input(objective, real_prev)
+    posterior_input = agent.posterior_input(objective, real_prev, portrayed)
     step = agent.behaviour(state, objective, posterior_input, action_prev, noise)
     beta = agent.animation(step.state)
     action = beta.mean

@@ -16,8 +16,8 @@ SG_ORDER = 3
 PENALTY_BASE = 1.01
 FPS = 30
 # Description-joint order (rig descriptionJoints): per side Shoulder, Arm, ForeArm, Hand, HandIndex1.
-_SIDE = {"left": 0, "right": 5}
-_WRIST, _INDEX = 3, 4
+SIDE = {"left": 0, "right": 5}
+WRIST, INDEX = 3, 4
 
 
 class MetricInputError(ValueError):
@@ -84,7 +84,7 @@ def jitter_mm(x: np.ndarray) -> float:
 def wrist_jerk(x: np.ndarray, fps: float = FPS) -> float:
     """Mean magnitude of the wrists' third derivative (m/s^3), by third differences."""
     x = check_sequence(x, "positions", 4)
-    wrists = x[:, [_SIDE["left"] + _WRIST, _SIDE["right"] + _WRIST], :]
+    wrists = x[:, [SIDE["left"] + WRIST, SIDE["right"] + WRIST], :]
     jerk = np.diff(wrists, n=3, axis=0) * fps**3
     return float(np.linalg.norm(jerk, axis=-1).mean())
 
@@ -99,8 +99,8 @@ def apex_frame(x: np.ndarray, arm: Literal["left", "right"]) -> int:
     A relaxed arm hangs as straight as a pointing one, so the shoulder-to-index distance cannot
     tell rest from apex; and the single farthest frame is often a transit overshoot, so the
     middle of the extended run (the hold) is taken instead."""
-    s = _SIDE[arm]
-    reach = np.linalg.norm(x[:, s + _INDEX] - x[0, s + _INDEX], axis=-1)
+    s = SIDE[arm]
+    reach = np.linalg.norm(x[:, s + INDEX] - x[0, s + INDEX], axis=-1)
     extended = reach >= APEX_BAND * reach.max()
     best, best_len, start = 0, 0, None
     for t, on in enumerate([*extended.tolist(), False]):
@@ -116,16 +116,16 @@ def apex_frame(x: np.ndarray, arm: Literal["left", "right"]) -> int:
 def pointing_error_deg(x: np.ndarray, target: np.ndarray, arm: Literal["left", "right"]) -> float:
     """Angle between the hand's pointing direction (wrist to index base) and the direction from
     the index base to the target, at the apex frame."""
-    if arm not in _SIDE:
+    if arm not in SIDE:
         raise MetricInputError(f"arm must be 'left' or 'right', not {arm!r}")
     x = check_sequence(x, "positions")
     target = np.asarray(target, dtype=np.float64)
     if target.shape != (3,) or not np.isfinite(target).all():
         raise MetricInputError("target must be three finite numbers")
     t = apex_frame(x, arm)
-    s = _SIDE[arm]
-    hand = x[t, s + _INDEX] - x[t, s + _WRIST]
-    to_target = target - x[t, s + _INDEX]
+    s = SIDE[arm]
+    hand = x[t, s + INDEX] - x[t, s + WRIST]
+    to_target = target - x[t, s + INDEX]
     nh, nt = np.linalg.norm(hand), np.linalg.norm(to_target)
     if nh < 1e-9 or nt < 1e-9:
         raise MetricInputError("target is at the index finger: no direction to compare")

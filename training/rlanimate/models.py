@@ -152,9 +152,12 @@ class Agent(nn.Module):
         self.behaviour = BehaviourModel(config, single_dynamics)
         self.animation = AnimationModel(config, single_dynamics)
 
-    def posterior_input(self, objective: torch.Tensor, real_prev: torch.Tensor) -> torch.Tensor:
-        """What the posterior is conditioned on: the portrayal model's self-description d_t, or for
-        the single-state ablation the real description d'_{t-1} of the pose already reached."""
+    def posterior_input(
+        self, objective: torch.Tensor, real_prev: torch.Tensor, portrayed: torch.Tensor | None = None
+    ) -> torch.Tensor:
+        """What the posterior is conditioned on: the portrayal model's self-description d_t
+        (`portrayed` where the caller computed it for many steps at once), or for the
+        single-state ablation the real description d'_{t-1} of the pose already reached."""
         if self.variant == "single-state":
             return real_prev
-        return self.portrayal(objective)
+        return self.portrayal(objective) if portrayed is None else portrayed

@@ -21,6 +21,7 @@ import torch
 import torch.nn.functional as F
 from tqdm import tqdm
 
+from . import metrics
 from .agent_io import agent_step
 from .buffer import Episode, EpisodeBuffer
 from .clips import Clip, Dataset, clip_actions, clip_objective, clip_positions, load_dataset
@@ -51,8 +52,9 @@ def beta_nll(alpha: torch.Tensor, beta: torch.Tensor, x: torch.Tensor) -> torch.
     return -((alpha - 1) * torch.log(x) + (beta - 1) * torch.log1p(-x) - log_b)
 
 
-# Wrist and index base of each side among the 10 description joints (metrics.py's order).
-_WRISTS, _INDEXES = [3, 8], [4, 9]
+# Wrist and index base of each side among the 10 description joints, in the metrics' order.
+_WRISTS = [side + metrics.WRIST for side in metrics.SIDE.values()]
+_INDEXES = [side + metrics.INDEX for side in metrics.SIDE.values()]
 
 
 def pose_losses(
@@ -252,10 +254,10 @@ class Trainer:
             a_prev = m if supervised else out.action
             d_prev = out.real
         l3, kl, nll = l3 / length, kl / length, nll / length
-        if c.position_weight > 0 or c.aim_weight > 0:
-            # L3 on the pose's joint positions too, backpropagated through FK: the metrics are
-            # in positions, where an action error near the shoulder moves the whole arm. The
-            # loop never feeds these positions back, so one FK pass over every step suffices.
+        if not supervised and (c.position_weight > 0 or c.aim_weight > 0):
+            # L3 on the poses' joint positions and hand directions too, backpropagated through
+            # FK: the metrics are in positions, where an action error near the shoulder moves
+            # the whole arm. The loop never feeds these poses back, so one FK pass suffices.
             pos, aim = pose_losses(
                 env, torch.stack(actions, 1), chunk.motion_positions, c.position_delta, c.aim_delta
             )
@@ -316,7 +318,8 @@ class Trainer:
         a = env.neutral_action.expand(n, -1)
         d = env.neutral_description.expand(n, -1)
         zero = torch.zeros(n, self.config.model.stochastic_size)
-        portrayed = agent.portrayal(chunk.prefix_objective)
+        single_state = self.config.variant == "single-state"
+        portrayed = None if single_state else agent.portrayal(chunk.prefix_objective)
         for t in range(chunk.prefix_objective.shape[1]):
             live = (chunk.offset > t)[:, None]
             if not bool(live.any()):
@@ -329,8 +332,8 @@ class Trainer:
                 a,
                 d,
                 zero,
-                describe=self.config.variant == "single-state",
-                portrayed=portrayed[:, t],
+                describe=single_state,
+                portrayed=None if portrayed is None else portrayed[:, t],
             )
             state = BehaviourState(
                 *(torch.where(live, new, old) for new, old in zip(out.step.state, state, strict=True))
