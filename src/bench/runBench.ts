@@ -27,7 +27,36 @@ export interface BenchResult {
   learnedFrame: Timing;
   mixerFrame: Timing;
   ratioLearnedToMixer: number;
+  /** The same comparison for a crowd: each character its own agent (one pool, one call a frame)
+   * and binding, against each its own mixer playing the canned clip. Per frame, all of them. */
+  crowd: {
+    characters: number;
+    learnedFrame: Timing;
+    mixerFrame: Timing;
+    ratioLearnedToMixer: number;
+  };
 }
+
+/** The canned clip: poses baked through the binding onto the character's bones. */
+function bakeCannedClip(rig: Rig, binding: MixamoBinding, poses: Float64Array[]): AnimationClip {
+  const bones = binding.joints.map((j) => j.bone);
+  const times = poses.map((_, i) => i / rig.fps);
+  const values = bones.map(() => [] as number[]);
+  for (const pose of poses) {
+    binding.update(pose);
+    bones.forEach((b, k) =>
+      values[k].push(b.quaternion.x, b.quaternion.y, b.quaternion.z, b.quaternion.w),
+    );
+  }
+  return new AnimationClip(
+    'canned wave',
+    times[times.length - 1],
+    // By uuid: PropertyBinding does not accept the colon of `mixamorig:` names.
+    bones.map((b, k) => new QuaternionKeyframeTrack(`${b.uuid}.quaternion`, times, values[k])),
+  );
+}
+
+const CROWD = 64;
 
 export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise<BenchResult> {
   const agentStep: BenchResult['agentStep'] = {};
@@ -87,28 +116,38 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
     character.updateMatrixWorld(true);
   });
 
-  // Bake the canned clip onto the mannequin's bones, then play it with an AnimationMixer.
-  const bones = binding.joints.map((j) => j.bone);
-  const times = poses.map((_, i) => i / rig.fps);
-  const values = bones.map(() => [] as number[]);
-  for (const pose of poses) {
-    binding.update(pose);
-    bones.forEach((b, k) =>
-      values[k].push(b.quaternion.x, b.quaternion.y, b.quaternion.z, b.quaternion.w),
-    );
-  }
-  const clip = new AnimationClip(
-    'canned wave',
-    times[times.length - 1],
-    // By uuid: PropertyBinding does not accept the colon of `mixamorig:` names.
-    bones.map((b, k) => new QuaternionKeyframeTrack(`${b.uuid}.quaternion`, times, values[k])),
-  );
   const mixer = new AnimationMixer(character);
-  mixer.clipAction(clip).play();
+  mixer.clipAction(bakeCannedClip(rig, binding, poses)).play();
   const mixerFrame = timeSync(runs * 5, 50, () => {
     mixer.update(1 / rig.fps);
     character.updateMatrixWorld(true);
   });
+
+  const crowd = Array.from({ length: CROWD }, () => {
+    const c = createMannequin(rig);
+    return { character: c, binding: new MixamoBinding(rig, c) };
+  });
+  const crowdPool = await AgentPool.load(read, rig, { size: CROWD });
+  const crowdLearned = await timeAsync(runs, 30, async () => {
+    for (const a of crowdPool.agents)
+      if (!a.busy) a.wave({ arm: 'right', exaggeration: 0.6, frames: 3000 });
+    await crowdPool.step();
+    crowd.forEach((c, i) => {
+      c.binding.update(crowdPool.agents[i].pose);
+      c.character.updateMatrixWorld(true);
+    });
+  });
+  const mixers = crowd.map((c) => {
+    const m = new AnimationMixer(c.character);
+    m.clipAction(bakeCannedClip(rig, c.binding, poses)).play();
+    return m;
+  });
+  const crowdMixer = timeSync(runs, 30, () =>
+    crowd.forEach((c, i) => {
+      mixers[i].update(1 / rig.fps);
+      c.character.updateMatrixWorld(true);
+    }),
+  );
 
   const cpu = cpus();
   return {
@@ -121,6 +160,12 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
     learnedFrame,
     mixerFrame,
     ratioLearnedToMixer: learnedFrame.median / mixerFrame.median,
+    crowd: {
+      characters: CROWD,
+      learnedFrame: crowdLearned,
+      mixerFrame: crowdMixer,
+      ratioLearnedToMixer: crowdLearned.median / crowdMixer.median,
+    },
   };
 }
 
@@ -143,5 +188,8 @@ export function formatBench(r: BenchResult): string {
     `learned frame (1 agent step + binding): ${ms(r.learnedFrame)}`,
     `AnimationMixer frame (canned clip, same character): ${ms(r.mixerFrame)}`,
     `learned / mixer: ${r.ratioLearnedToMixer.toFixed(1)}x`,
+    `crowd of ${r.crowd.characters}, learned frame (one pool step + ${r.crowd.characters} bindings): ${ms(r.crowd.learnedFrame)}`,
+    `crowd of ${r.crowd.characters}, AnimationMixer frame (${r.crowd.characters} mixers): ${ms(r.crowd.mixerFrame)}`,
+    `crowd of ${r.crowd.characters}, learned / mixer: ${r.crowd.ratioLearnedToMixer.toFixed(1)}x`,
   ].join('\n');
 }

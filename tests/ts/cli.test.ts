@@ -134,7 +134,7 @@ describe('rlanimate dataset, eval and bench', () => {
     expect(r.status).toBe(2);
     expect(r.stderr).toMatch(/agent.json/);
   });
-  it('bench prints medians and p99s for 1, 8 and 64 agents, the binding and the mixer baseline', () => {
+  it('bench prints medians and p99s for 1, 8 and 64 agents, the binding, the mixer baseline and a crowd', () => {
     const r = cli('bench', '--models', tiny, '--runs', '10', '--json');
     expect(r.status).toBe(0);
     const out = JSON.parse(r.stdout);
@@ -146,10 +146,19 @@ describe('rlanimate dataset, eval and bench', () => {
       out.binding,
       out.mixerFrame,
       out.learnedFrame,
+      out.crowd.learnedFrame,
+      out.crowd.mixerFrame,
     ] as any[]) {
       expect(t.median).toBeGreaterThan(0);
       expect(t.p99).toBeGreaterThanOrEqual(t.median);
     }
     expect(out.machine).toMatch(/x\d+/);
+    // A crowd of 64 costs more per frame than one character, for either kind of animation.
+    expect(out.crowd.characters).toBe(64);
+    expect(out.crowd.mixerFrame.median).toBeGreaterThan(out.mixerFrame.median);
+    expect(out.crowd.ratioLearnedToMixer).toBeCloseTo(
+      out.crowd.learnedFrame.median / out.crowd.mixerFrame.median,
+      9,
+    );
   }, 60_000);
 });
