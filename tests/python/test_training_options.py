@@ -181,3 +181,38 @@ def test_pose_terms_are_on_by_default_and_switch_off(procedural_dataset, tmp_pat
     # Runs saved before the direction term existed resume without it.
     old = {k: v for k, v in TrainConfig().to_dict().items() if k != "aim_weight"}
     assert TrainConfig.from_dict(old).aim_weight == 0.0
+
+
+def test_wave_jitter_moves_each_waving_episodes_exaggeration_alone(procedural_dataset, tmp_path):
+    trainer = train_mod.train(
+        procedural_dataset, tmp_path / "j", tiny(epochs=3, wave_jitter=0.1), progress=False, eval_every=0
+    )
+    data = trainer.data
+    by_name = {c.name: i for i, c in enumerate(data.dataset.train)}
+    moved = []
+    for original, image in zip(trainer.buffer.episodes[0::2], trainer.buffer.episodes[1::2], strict=True):
+        i = by_name[original.clip]
+        clip = data.objective[i]
+        # Type, arm and t/N are the clip's.
+        torch.testing.assert_close(original.objective[:, [0, 1, 5]], clip[:, [0, 1, 5]])
+        torch.testing.assert_close(original.motion, data.motion[i])  # the motion is not moved
+        if i in data.by_type["point"]:
+            torch.testing.assert_close(original.objective, clip)
+        else:
+            # The mirror image carries the same exaggeration.
+            torch.testing.assert_close(image.objective[:, 2:5], original.objective[:, 2:5])
+            shift = (original.objective[:, 2:5] - clip[:, 2:5]).unique()
+            assert len(shift) == 1 and abs(float(shift)) <= 0.1 + 1e-6
+            moved.append(float(shift))
+    assert len(moved) == 3 and all(m != 0 for m in moved)
+
+
+def test_wave_jitter_is_off_by_default_and_checked(procedural_dataset, tmp_path):
+    with pytest.raises(ValueError, match=r"wave_jitter must be in \[0, 0.5\], not 0.7"):
+        TrainConfig(wave_jitter=0.7)
+    plain = train_mod.train(procedural_dataset, tmp_path / "p", tiny(epochs=1), progress=False, eval_every=0)
+    assert plain.config.wave_jitter == 0.0
+    data = plain.data
+    by_name = {c.name: i for i, c in enumerate(data.dataset.train)}
+    original = plain.buffer.episodes[2]  # the epoch's wave
+    torch.testing.assert_close(original.objective, data.objective[by_name[original.clip]])

@@ -52,6 +52,11 @@ class TrainConfig:
     # Each episode also enters the buffer mirrored (the other arm): twice the clips' coverage of
     # targets and exaggerations per arm at no extra sample episodes (train.py, mirror.py).
     mirror: bool = True
+    # Each waving episode's exaggeration is moved by a uniform draw in +-wave_jitter (clamped to
+    # [0, 1]) in its objective, its motion unchanged. Held-out waves lie outside the training
+    # exaggerations; at 0.1 the held-out score varies less by seed (docs/README.md). Off by
+    # default: the shipped agent was trained without it, and its recorded command must rebuild it.
+    wave_jitter: float = 0.0
     # "shuffled": each clip of a behaviour once per pass, in a new random order each pass;
     # "random": clips drawn with replacement (some are never drawn in 100 epochs).
     draw: str = "shuffled"
@@ -67,6 +72,8 @@ class TrainConfig:
             raise ValueError(f"variant must be one of {', '.join(VARIANTS)}, not {self.variant!r}")
         if not 0.0 <= self.ema_decay < 1.0:
             raise ValueError(f"ema_decay must be in [0, 1), not {self.ema_decay}")
+        if not 0.0 <= self.wave_jitter <= 0.5:
+            raise ValueError(f"wave_jitter must be in [0, 0.5], not {self.wave_jitter}")
         if self.draw not in DRAWS:
             raise ValueError(f"draw must be one of {', '.join(DRAWS)}, not {self.draw!r}")
         if self.mirror and not self.burn_in:

@@ -166,6 +166,15 @@ class Trainer:
             queue.extend(clips[i] for i in torch.randperm(len(clips), generator=self.generator).tolist())
         return queue.pop(0)
 
+    def jittered(self, objective: torch.Tensor, index: int) -> torch.Tensor:
+        """A waving clip's objective with its exaggeration moved by a draw in +-wave_jitter."""
+        if self.config.wave_jitter <= 0 or index not in self.data.by_type["wave"]:
+            return objective
+        u = (float(torch.rand(1, generator=self.generator)) * 2 - 1) * self.config.wave_jitter
+        out = objective.clone()
+        out[:, 2:5] = (out[:, 2:5] + u).clamp(0, 1)
+        return out
+
     def mirrored(self, episode: Episode, index: int) -> Episode:
         """The episode with the other arm: the mirror of the agent's actions and descriptions,
         paired with the mirrored clip's objective and motion. Its stored recurrent states are
@@ -173,9 +182,13 @@ class Trainer:
         image, codec, mirror = self.data.mirrored, self.data.codec, self.mirror
         assert image is not None and mirror is not None
         rotations = mirror.action_rotations(codec.decode(episode.action.double()))
+        objective = image.objective[index]
+        if index in self.data.by_type["wave"]:
+            # The episode's own exaggeration, which wave_jitter may have moved.
+            objective = torch.cat((objective[:, :2], episode.objective[:, 2:5], objective[:, 5:]), -1)
         return Episode(
             image.dataset.train[index].name,
-            image.objective[index],
+            objective,
             codec.encode(rotations).float().clamp(0, 1),
             mirror.description(episode.real),
             image.motion[index],
@@ -185,7 +198,7 @@ class Trainer:
 
     @torch.no_grad()
     def rollout(self, index: int) -> Episode:
-        objective, motion = self.data.objective[index], self.data.motion[index]
+        objective, motion = self.jittered(self.data.objective[index], index), self.data.motion[index]
         agent, env = self.agent, self.env
         state = agent.behaviour.initial_state(1)
         a, d = env.neutral_action[None], env.neutral_description[None]
@@ -528,6 +541,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--ema-decay", type=float, help="decay of the weights' moving average (0: the last weights)"
     )
+    p.add_argument(
+        "--wave-jitter",
+        type=float,
+        help="how far each waving episode's exaggeration is moved at random in its objective (default 0)",
+    )
     p.add_argument("--draw", choices=DRAWS, help="how each epoch's clips are drawn (default shuffled)")
     p.add_argument(
         "--size",
@@ -553,6 +571,7 @@ def main(argv: list[str] | None = None) -> int:
             ("aim_weight", args.aim_weight),
             ("lr_decay", args.lr_decay),
             ("mirror", args.mirror),
+            ("wave_jitter", args.wave_jitter),
             ("draw", args.draw),
             ("ema_decay", args.ema_decay),
         )
