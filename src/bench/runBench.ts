@@ -1,7 +1,8 @@
 /**
  * `rlanimate bench`: agent step latency for 1, 8 and 64 agents through onnxruntime-web in Node;
  * the bound character's update; and, as the baseline, a three.js AnimationMixer playing a canned
- * clip on the same character. Every figure is a median (and p99) over repeated runs.
+ * clip on the same character; then the same comparison for a crowd of 64 characters. Every
+ * figure is a median (and p99) over repeated runs.
  */
 import { cpus } from 'node:os';
 import { AnimationClip, AnimationMixer, QuaternionKeyframeTrack } from 'three';
