@@ -153,7 +153,7 @@ describe('rlanimate dataset, eval and bench', () => {
       expect(t.p99).toBeGreaterThanOrEqual(t.median);
     }
     expect(out.machine).toMatch(/x\d+/);
-    // A crowd of 64 costs more per frame than one character, for either kind of animation.
+    // 64 mixers cost more per frame than one; the crowd ratio is its own two medians.
     expect(out.crowd.characters).toBe(64);
     expect(out.crowd.mixerFrame.median).toBeGreaterThan(out.mixerFrame.median);
     expect(out.crowd.ratioLearnedToMixer).toBeCloseTo(
