@@ -90,12 +90,59 @@ export function wristJerk(x: PositionSequence, fps = FPS): number {
   return sum / count;
 }
 
-export const APEX_BAND = 0.9;
+export const APEX_BAND = 0.6; // extended: the index base at least this fraction of its farthest from its start
+export const APEX_STILL_M = 0.0015; // still: within this many metres per frame of the stillest extended frame
+export const APEX_SMOOTH = 2; // the speed's moving average reaches this many frames either side
+
+function longestRunMiddle(flags: ArrayLike<boolean>): number {
+  let best = 0,
+    bestLength = 0,
+    start = -1;
+  for (let t = 0; t <= flags.length; t++) {
+    const on = t < flags.length && flags[t];
+    if (on && start < 0) start = t;
+    else if (!on && start >= 0) {
+      if (t - start > bestLength) [best, bestLength] = [Math.floor((start + t - 1) / 2), t - start];
+      start = -1;
+    }
+  }
+  return best;
+}
 
 /**
- * The frame of greatest arm extension: the middle of the longest run of frames in which the index
- * base is at least 90% of its greatest distance from where it starts (as metrics.py: a relaxed
- * arm is as straight as a pointing one, and the farthest single frame is often an overshoot).
+ * The index base's speed in metres per frame: central differences (one-sided at the ends), then
+ * a moving average over 2 * APEX_SMOOTH + 1 frames (the ends repeated), as metrics.py.
+ */
+export function indexSpeed(x: PositionSequence, arm: 'left' | 'right'): Float64Array {
+  const i = (SIDE[arm] + INDEX) * 3;
+  const n = x.frames;
+  const out = new Float64Array(n);
+  if (n < 2) return out;
+  const gap = (a: number, b: number) =>
+    Math.hypot(
+      x.data[a * FRAME_SIZE + i] - x.data[b * FRAME_SIZE + i],
+      x.data[a * FRAME_SIZE + i + 1] - x.data[b * FRAME_SIZE + i + 1],
+      x.data[a * FRAME_SIZE + i + 2] - x.data[b * FRAME_SIZE + i + 2],
+    );
+  const v = new Float64Array(n);
+  for (let t = 1; t < n - 1; t++) v[t] = gap(t + 1, t - 1) / 2;
+  v[0] = gap(1, 0);
+  v[n - 1] = gap(n - 1, n - 2);
+  const width = 2 * APEX_SMOOTH + 1;
+  for (let t = 0; t < n; t++) {
+    let sum = 0;
+    for (let k = t - APEX_SMOOTH; k <= t + APEX_SMOOTH; k++)
+      sum += v[Math.min(n - 1, Math.max(0, k))];
+    out[t] = sum / width;
+  }
+  return out;
+}
+
+/**
+ * The frame of greatest arm extension, taken as the hold of the point: the middle of the longest
+ * run of extended frames that are (nearly) as still as the stillest extended frame (as
+ * metrics.py: a relaxed arm hangs as straight as a pointing one, and pointing low the elbow's
+ * fold carries the hand farther in transit, while it still sweeps, than at the hold).
  */
 export function apexFrame(x: PositionSequence, arm: 'left' | 'right'): number {
   const i = (SIDE[arm] + INDEX) * 3;
@@ -109,18 +156,14 @@ export function apexFrame(x: PositionSequence, arm: 'left' | 'right'): number {
     );
   }
   const band = APEX_BAND * Math.max(...reach);
-  let best = 0,
-    bestLength = 0,
-    start = -1;
-  for (let t = 0; t <= x.frames; t++) {
-    const on = t < x.frames && reach[t] >= band;
-    if (on && start < 0) start = t;
-    else if (!on && start >= 0) {
-      if (t - start > bestLength) [best, bestLength] = [Math.floor((start + t - 1) / 2), t - start];
-      start = -1;
-    }
-  }
-  return best;
+  const speed = indexSpeed(x, arm);
+  let stillest = Infinity;
+  for (let t = 0; t < x.frames; t++) if (reach[t] >= band) stillest = Math.min(stillest, speed[t]);
+  const still = Array.from(
+    { length: x.frames },
+    (_, t) => reach[t] >= band && speed[t] <= stillest + APEX_STILL_M,
+  );
+  return longestRunMiddle(still);
 }
 
 /**

@@ -103,13 +103,23 @@ def test_metrics_known_answers():
     assert above["score"] == pytest.approx(100 - (e + np.log(e) / np.log(1.01)), rel=1e-9)
 
 
-@pytest.mark.parametrize("case", MET["pointing"], ids=lambda c: c["arm"])
+@pytest.mark.parametrize("case", MET["pointing"], ids=lambda c: c["name"])
 def test_pointing(case):
     x = np.array(case["positions"])
     assert metrics.apex_frame(x, case["arm"]) == case["apexFrame"]
     assert metrics.pointing_error_deg(x, np.array(case["target"]), case["arm"]) == pytest.approx(
         case["errorDeg"], rel=1e-6
     )
+
+
+def test_apex_is_the_hold_not_the_farthest_sweep():
+    case = next(c for c in MET["pointing"] if "hold" in c)
+    x = np.array(case["positions"])
+    first, last = case["hold"]
+    reach = np.linalg.norm(x[:, 9] - x[0, 9], axis=-1)
+    assert not first <= int(reach.argmax()) <= last  # the case is what it says: it sweeps past
+    assert first + 2 <= metrics.apex_frame(x, case["arm"]) <= last - 2
+    assert case["errorDeg"] == pytest.approx(5.0, abs=1e-9)  # its target is 5 degrees off the hold's ray
 
 
 def test_savgol_fixture_is_scipys():

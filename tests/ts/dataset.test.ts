@@ -73,7 +73,8 @@ describe('procedural dataset', () => {
       });
     errors.sort((a, b) => a - b);
     expect(errors[Math.floor(errors.length / 2)]).toBeLessThan(3);
-    expect(errors[errors.length - 1]).toBeLessThan(15); // a few apexes fall in the settle after an overshoot
+    // every one, including low points whose hand sweeps farther in transit than at the hold
+    expect(errors[errors.length - 1]).toBeLessThan(2);
   });
 
   it('clips start and end at rest and move the labelled arm most', () => {

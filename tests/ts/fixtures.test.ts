@@ -122,12 +122,17 @@ describe('metrics.json', () => {
     const e = 30 * 0.05;
     expectRelClose(c.score, 100 - (e + Math.log(e) / Math.log(1.01)), 1e-9, 'fixture score');
   });
-  it.each((fx.pointing as any[]).map((c: any): [string, any] => [c.arm, c]))(
-    'pointing error, %s arm',
+  it.each((fx.pointing as any[]).map((c: any): [string, any] => [c.name, c]))(
+    'pointing error: %s',
     (_a, c: any) => {
       const x = toSequence(c.positions, 'positions');
       expect(apexFrame(x, c.arm)).toBe(c.apexFrame);
       expectRelClose(pointingErrorDeg(x, c.target, c.arm), c.errorDeg, 1e-6, 'error');
+      if (c.hold) {
+        // the apex is in the hold, not among the farther frames the hand sweeps through first
+        expect(apexFrame(x, c.arm)).toBeGreaterThanOrEqual(c.hold[0] + 2);
+        expect(apexFrame(x, c.arm)).toBeLessThanOrEqual(c.hold[1] - 2);
+      }
     },
   );
 });

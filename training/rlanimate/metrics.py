@@ -89,21 +89,14 @@ def wrist_jerk(x: np.ndarray, fps: float = FPS) -> float:
     return float(np.linalg.norm(jerk, axis=-1).mean())
 
 
-APEX_BAND = 0.9
+APEX_BAND = 0.6  # extended: the index base at least this fraction of its farthest from its start
+APEX_STILL_M = 0.0015  # still: within this many metres per frame of the stillest extended frame
+APEX_SMOOTH = 2  # the speed's moving average reaches this many frames either side
 
 
-def apex_frame(x: np.ndarray, arm: Literal["left", "right"]) -> int:
-    """The frame of greatest arm extension: the middle of the longest run of frames in which the
-    index base is at least 90% of its greatest distance from where it starts.
-
-    A relaxed arm hangs as straight as a pointing one, so the shoulder-to-index distance cannot
-    tell rest from apex; and the single farthest frame is often a transit overshoot, so the
-    middle of the extended run (the hold) is taken instead."""
-    s = SIDE[arm]
-    reach = np.linalg.norm(x[:, s + INDEX] - x[0, s + INDEX], axis=-1)
-    extended = reach >= APEX_BAND * reach.max()
+def _longest_run_middle(flags: np.ndarray) -> int:
     best, best_len, start = 0, 0, None
-    for t, on in enumerate([*extended.tolist(), False]):
+    for t, on in enumerate([*flags.tolist(), False]):
         if on and start is None:
             start = t
         elif not on and start is not None:
@@ -111,6 +104,36 @@ def apex_frame(x: np.ndarray, arm: Literal["left", "right"]) -> int:
                 best, best_len = (start + t - 1) // 2, t - start
             start = None
     return best
+
+
+def index_speed(x: np.ndarray, arm: Literal["left", "right"]) -> np.ndarray:
+    """[F] the index base's speed in metres per frame: central differences (one-sided at the
+    ends), then a moving average over 2 * APEX_SMOOTH + 1 frames (the ends repeated)."""
+    p = x[:, SIDE[arm] + INDEX]
+    if p.shape[0] < 2:
+        return np.zeros(p.shape[0])
+    v = np.empty(p.shape[0])
+    v[1:-1] = np.linalg.norm(p[2:] - p[:-2], axis=-1) / 2
+    v[0], v[-1] = np.linalg.norm(p[1] - p[0]), np.linalg.norm(p[-1] - p[-2])
+    padded = np.concatenate([np.repeat(v[:1], APEX_SMOOTH), v, np.repeat(v[-1:], APEX_SMOOTH)])
+    width = 2 * APEX_SMOOTH + 1
+    return np.array([padded[t : t + width].sum() / width for t in range(p.shape[0])])
+
+
+def apex_frame(x: np.ndarray, arm: Literal["left", "right"]) -> int:
+    """The frame of greatest arm extension, taken as the hold of the point: the middle of the
+    longest run of extended frames that are (nearly) as still as the stillest extended frame.
+
+    Extension is the index base's distance from where it starts, because a relaxed arm hangs as
+    straight as a pointing one. The farthest frames alone are not the hold: pointing low, the
+    elbow's fold carries the hand farther in transit than at the hold, and there the hand still
+    sweeps (some reference clips miss their own target by 10-15 degrees at such a frame)."""
+    s = SIDE[arm]
+    reach = np.linalg.norm(x[:, s + INDEX] - x[0, s + INDEX], axis=-1)
+    extended = reach >= APEX_BAND * reach.max()
+    speed = index_speed(x, arm)
+    still = extended & (speed <= speed[extended].min() + APEX_STILL_M)
+    return _longest_run_middle(still)
 
 
 def pointing_error_deg(x: np.ndarray, target: np.ndarray, arm: Literal["left", "right"]) -> float:
