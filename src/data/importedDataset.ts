@@ -174,8 +174,12 @@ export function importedDataset(
     .flatMap((g) => mirroredPair(g[0].clip, `point-${g[0].clip.name}`));
   const points = shuffled(rng, pointBase).slice(0, PER_TYPE);
   for (let k = 0; points.length < PER_TYPE; k++) {
-    const base = pointBase[k % pointBase.length];
-    const arm = base.label.arm;
+    // Each copy goes to the arm with fewer clips, so a base that fails to re-aim cannot tip the
+    // balance of arms (the protocol has as many of each).
+    const onLeft = points.filter((c) => c.label.arm === 'left').length;
+    const arm: Arm = onLeft <= points.length - onLeft ? 'left' : 'right';
+    const bases = pointBase.filter((c) => c.label.arm === arm);
+    const base = bases[k % bases.length];
     for (let attempt = 0; attempt < 20; attempt++) {
       augmentation.reaimTries++;
       const target = drawTarget(rig, rng, arm, REAIM_RANGES);
