@@ -16,7 +16,8 @@ import { repoRoot } from './helpers.ts';
 const models = join(repoRoot, 'public/models');
 const manifest = JSON.parse(readFileSync(join(models, 'agent.json'), 'utf8'));
 const recorded = manifest.evaluation?.test as
-  Record<string, { score: number; smoothness: number }> | undefined;
+  | Record<string, { score: number; smoothness: number; pointing_error_deg_median?: number }>
+  | undefined;
 const parityFile = join(repoRoot, 'tests/fixtures/shipped-parity.json');
 
 describe('the shipped agent', () => {
@@ -39,7 +40,7 @@ describe('the shipped agent', () => {
     expect(worst).toBeLessThan(1e-4);
   });
 
-  it('scores no more than 0.1 below its recorded numbers on the procedural held-out clips', async () => {
+  it('scores no more than 0.1 below its recorded numbers on the procedural held-out clips, and points no more than 0.5 degrees worse', async () => {
     const clips = proceduralDataset(rig, manifest.training.datasetSeed ?? 1).test;
     const pool = await AgentPool.load(directoryReader(models), rig, { size: clips.length });
     const means = meansByType(await evaluateClips(pool, rig, clips));
@@ -51,6 +52,10 @@ describe('the shipped agent', () => {
         recorded![kind].smoothness - 0.1,
       );
     }
+    expect(recorded!.point.pointing_error_deg_median).toBeDefined();
+    expect(means.point.pointingErrorDegMedian, 'median pointing error').toBeLessThanOrEqual(
+      recorded!.point.pointing_error_deg_median! + 0.5,
+    );
   }, 60_000);
 
   it('with aim correction, points within 2 degrees at the apex of every held-out point', async () => {
