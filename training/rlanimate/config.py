@@ -45,7 +45,7 @@ class TrainConfig:
     # which the pointing error measures. 0 turns a term off (the paper has neither).
     position_weight: float = 3.0
     position_delta: float = 0.01  # Huber threshold of the position term, metres
-    aim_weight: float = 0.1
+    aim_weight: float = 0.5  # over four seeds, better held out than 0.1 (docs/README.md)
     aim_delta: float = 0.02  # Huber threshold of the direction term, on unit vectors (about 1.1 degrees)
     burn_in: bool = True  # re-run each chunk's prefix with the current model to get its start state
     lr_decay: bool = True  # cosine decay of the learning rate to 5% over the run (late epochs settle)
