@@ -180,13 +180,14 @@ export function importedDataset(
     const arm: Arm = onLeft <= points.length - onLeft ? 'left' : 'right';
     const bases = pointBase.filter((c) => c.label.arm === arm);
     const base = bases[k % bases.length];
+    const baseApex = apexFrame(clipPositions(rig, base), arm);
     for (let attempt = 0; attempt < 20; attempt++) {
       augmentation.reaimTries++;
       const target = drawTarget(rig, rng, arm, REAIM_RANGES);
       const { clip } = reaimClip(rig, base, target, `${base.name}-aim${k}`);
       const x = clipPositions(rig, clip);
       const ok =
-        Math.abs(apexFrame(x, arm) - apexFrame(clipPositions(rig, base), arm)) <= 1 &&
+        Math.abs(apexFrame(x, arm) - baseApex) <= 1 &&
         pointingErrorDeg(x, target, arm) <= REAIM_MAX_ERROR_DEG;
       if (ok) {
         points.push(clip);

@@ -116,7 +116,8 @@ def test_apex_is_the_hold_not_the_farthest_sweep():
     case = next(c for c in MET["pointing"] if "hold" in c)
     x = np.array(case["positions"])
     first, last = case["hold"]
-    reach = np.linalg.norm(x[:, 9] - x[0, 9], axis=-1)
+    index = metrics.SIDE[case["arm"]] + metrics.INDEX
+    reach = np.linalg.norm(x[:, index] - x[0, index], axis=-1)
     assert not first <= int(reach.argmax()) <= last  # the case is what it says: it sweeps past
     assert first + 2 <= metrics.apex_frame(x, case["arm"]) <= last - 2
     assert case["errorDeg"] == pytest.approx(5.0, abs=1e-9)  # its target is 5 degrees off the hold's ray

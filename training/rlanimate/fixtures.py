@@ -136,27 +136,23 @@ def _motion(rng: np.random.Generator, frames: int) -> np.ndarray:
     return rest[None] + amp * np.sin(2 * np.pi * 1.3 * t + phase)
 
 
-SIDE_RIGHT = 5  # the right arm's first description joint (metrics.SIDE)
-
-
 def _overshooting_point() -> tuple[np.ndarray, tuple[int, int]]:
     """A right-arm point [48, 10, 3] whose hand sweeps out past where it then holds still, as a
     low point's elbow fold does: the farthest frames are in transit, the hold (first and last
     frame returned) is nearer. Wrist and index base move together, the hand turning in transit."""
     rig = load_rig()
     x = np.repeat(joint_positions(description_from_local(rig.neutral, rig)).numpy()[None], 48, axis=0)
-    wrist, index = x[0, SIDE_RIGHT + 3].copy(), x[0, SIDE_RIGHT + 4].copy()
+    w, i = metrics.SIDE["right"] + metrics.WRIST, metrics.SIDE["right"] + metrics.INDEX
+    wrist, index = x[0, w].copy(), x[0, i].copy()
     out = np.array([-0.1, -0.35, 0.45])
     reach = np.concatenate(
         [np.linspace(0, 1.0, 12), np.linspace(1.0, 0.7, 6)[1:], np.full(15, 0.7), np.linspace(0.7, 0, 16)]
     )
     turn = np.concatenate([np.linspace(0, 0.3, 12), np.linspace(0.3, 0.0, 6)[1:], np.zeros(31)])
     for t in range(48):
-        x[t, SIDE_RIGHT + 3] = wrist + reach[t] * out
+        x[t, w] = wrist + reach[t] * out
         hand = (index - wrist) + np.array([turn[t], 0.0, 0.0])
-        x[t, SIDE_RIGHT + 4] = x[t, SIDE_RIGHT + 3] + hand / np.linalg.norm(hand) * np.linalg.norm(
-            index - wrist
-        )
+        x[t, i] = x[t, w] + hand / np.linalg.norm(hand) * np.linalg.norm(index - wrist)
     return x, (16, 32)
 
 
@@ -206,10 +202,11 @@ def metric_cases(rng: np.random.Generator) -> dict:
         )
     x, hold = _overshooting_point()
     # 1 m out along the hand's ray at the hold, then 5 degrees off it: the error at the hold is 5.
-    ray = x[hold[0], SIDE_RIGHT + 4] - x[hold[0], SIDE_RIGHT + 3]
+    w, i = metrics.SIDE["right"] + metrics.WRIST, metrics.SIDE["right"] + metrics.INDEX
+    ray = x[hold[0], i] - x[hold[0], w]
     ray /= np.linalg.norm(ray)
     side = np.cross(ray, [0.0, 1.0, 0.0])
-    target = x[hold[0], SIDE_RIGHT + 4] + ray + np.tan(np.radians(5.0)) * side / np.linalg.norm(side)
+    target = x[hold[0], i] + ray + np.tan(np.radians(5.0)) * side / np.linalg.norm(side)
     pointing.append(
         {
             "name": "overshoot, then hold",

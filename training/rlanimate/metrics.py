@@ -115,9 +115,8 @@ def index_speed(x: np.ndarray, arm: Literal["left", "right"]) -> np.ndarray:
     v = np.empty(p.shape[0])
     v[1:-1] = np.linalg.norm(p[2:] - p[:-2], axis=-1) / 2
     v[0], v[-1] = np.linalg.norm(p[1] - p[0]), np.linalg.norm(p[-1] - p[-2])
-    padded = np.concatenate([np.repeat(v[:1], APEX_SMOOTH), v, np.repeat(v[-1:], APEX_SMOOTH)])
-    width = 2 * APEX_SMOOTH + 1
-    return np.array([padded[t : t + width].sum() / width for t in range(p.shape[0])])
+    padded = np.pad(v, APEX_SMOOTH, mode="edge")
+    return np.lib.stride_tricks.sliding_window_view(padded, 2 * APEX_SMOOTH + 1).mean(-1)
 
 
 def apex_frame(x: np.ndarray, arm: Literal["left", "right"]) -> int:
