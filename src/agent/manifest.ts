@@ -18,6 +18,12 @@ export interface ModelEntry {
 }
 
 import type { HandShapesFile } from './handShape.ts';
+import type { RowPart } from './batchRows.ts';
+
+/** The fused step model: one packed `state` row in, one `next` row out, per agent. */
+export interface StepEntry extends ModelEntry {
+  layout: { state: RowPart[]; next: RowPart[] };
+}
 
 export type ModelName = 'portrayal' | 'behaviour' | 'animation';
 export const MODEL_NAMES: ModelName[] = ['portrayal', 'behaviour', 'animation'];
@@ -40,7 +46,7 @@ export interface AgentManifest {
   };
   codec: { joints: string[]; neutral: number[][]; ranges: number[][] };
   /** The three models, and optionally `step`: all three fused into one graph (one call a frame). */
-  models: Record<ModelName, ModelEntry> & { step?: ModelEntry };
+  models: Record<ModelName, ModelEntry> & { step?: StepEntry };
   training: { meanFrames?: { point?: number; wave?: number }; [key: string]: unknown };
   evaluation: Record<string, unknown>;
   /** Mean finger poses per behaviour and arm (optional: older manifests have none). */
@@ -107,26 +113,6 @@ export function checkManifest(value: unknown, rig: Rig): AgentManifest {
         `agent.json: ${name} outputs are [${names(e.outputs)}], expected [${want.outputs.join(',')}]`,
       );
   }
-  if (m.models?.step) {
-    const step = m.models.step;
-    const inputs = EXPECTED.behaviour.inputs.filter(
-      (n) => n !== 'description' || m.posteriorInput !== 'portrayal',
-    );
-    const outputs = [
-      ...(m.posteriorInput === 'portrayal' ? ['description'] : []),
-      ...EXPECTED.behaviour.outputs,
-      ...EXPECTED.animation.outputs,
-    ];
-    const names = (xs: TensorSpec[] | undefined) => (xs ?? []).map((x) => x.name).join(',');
-    if (
-      typeof step.file !== 'string' ||
-      names(step.inputs) !== inputs.join(',') ||
-      names(step.outputs) !== outputs.join(',')
-    )
-      throw new ManifestError(
-        `agent.json: the fused step model must map [${inputs.join(',')}] to [${outputs.join(',')}], not [${names(step.inputs)}] to [${names(step.outputs)}]`,
-      );
-  }
   const declared = tensorSizes(m as AgentManifest);
   for (const [key, size] of [
     ['behaviour.h_prev', s.h],
@@ -140,6 +126,7 @@ export function checkManifest(value: unknown, rig: Rig): AgentManifest {
         `agent.json: ${key} has ${declared[key]} features but sizes say ${size}`,
       );
   }
+  if (m.models?.step) checkStep(m.models.step, m as AgentManifest);
   return m as AgentManifest;
 }
 
@@ -153,4 +140,68 @@ export function tensorSizes(m: AgentManifest): Record<string, number> {
       out[`${name}.${t.name}`] = Number(t.shape[1]);
   }
   return out;
+}
+
+/** The parts a step's `state` and `next` rows must hold, and each one's size. */
+export function stepParts(m: AgentManifest): { state: RowPart[]; next: RowPart[] } {
+  const { h, g, z } = m.sizes;
+  const size: Record<string, number> = {
+    objective: 6,
+    description: 42,
+    action_prev: 45,
+    h_prev: h,
+    g_prev: g,
+    z_prev: z,
+    noise: z,
+    h,
+    g,
+    z,
+    alpha: 45,
+    beta: 45,
+  };
+  const portrayal = m.posteriorInput === 'portrayal';
+  const parts = (names: string[]) => names.map((name) => ({ name, size: size[name] }));
+  return {
+    state: parts(EXPECTED.behaviour.inputs.filter((n) => n !== 'description' || !portrayal)),
+    next: parts([
+      ...(portrayal ? ['description'] : []),
+      ...EXPECTED.behaviour.outputs,
+      ...EXPECTED.animation.outputs,
+    ]),
+  };
+}
+
+function checkStep(step: StepEntry, m: AgentManifest): void {
+  const names = (xs: { name: string }[] | undefined) => (xs ?? []).map((x) => x.name).join(',');
+  if (
+    typeof step.file !== 'string' ||
+    names(step.inputs) !== 'state' ||
+    names(step.outputs) !== 'next' ||
+    !Array.isArray(step.layout?.state) ||
+    !Array.isArray(step.layout?.next)
+  )
+    throw new ManifestError(
+      `agent.json: the fused step model must map one packed row, state, to one, next, with their layout (found [${names(step.inputs)}] to [${names(step.outputs)}])`,
+    );
+  const want = stepParts(m);
+  for (const row of ['state', 'next'] as const) {
+    const given = step.layout[row];
+    const expected = new Map(want[row].map((p) => [p.name, p.size]));
+    const sorted = (xs: string[]) => [...xs].sort().join(',');
+    if (sorted(given.map((p) => p.name)) !== sorted([...expected.keys()]))
+      throw new ManifestError(
+        `agent.json: the step's ${row} row holds [${names(given)}], expected [${[...expected.keys()]}] in any order`,
+      );
+    for (const p of given)
+      if (p.size !== expected.get(p.name))
+        throw new ManifestError(
+          `agent.json: the step's ${row} row gives ${p.name} ${p.size} numbers, expected ${expected.get(p.name)}`,
+        );
+    const width = given.reduce((w, p) => w + p.size, 0);
+    const tensor = row === 'state' ? step.inputs[0] : step.outputs[0];
+    if (Number(tensor.shape[1]) !== width)
+      throw new ManifestError(
+        `agent.json: the step's ${row} is [B, ${tensor.shape[1]}], but its layout adds up to ${width}`,
+      );
+  }
 }

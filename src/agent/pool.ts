@@ -18,6 +18,8 @@ import { Sampler } from './sampling.ts';
 import { AimCorrector } from './aimCorrection.ts';
 import { GazeLayer } from './gaze.ts';
 import { applyHandShape, handShapeWeight, parseHandShapes, type HandShapes } from './handShape.ts';
+import { BatchRows } from './batchRows.ts';
+import { stepParts } from './manifest.ts';
 
 export interface PointOptions {
   target: ArrayLike<number>;
@@ -162,14 +164,15 @@ export class AgentPool {
   readonly codec: ActionCodec;
   readonly defaultFrames: { point: number; wave: number };
   private readonly n: number;
-  private readonly sizes: { h: number; g: number; z: number };
-  private readonly buf: Record<
-    'objective' | 'description' | 'action_prev' | 'h_prev' | 'g_prev' | 'z_prev' | 'noise',
-    Float32Array
-  >;
-  private readonly feeds: Record<string, ort.Tensor>;
-  /** The fused step model's inputs (the same tensors), or null to run the three models. */
-  private readonly stepFeeds: Record<string, ort.Tensor> | null;
+  /** Every agent's recurrent state and inputs: the fused step model's packed `state` rows. */
+  private readonly state: BatchRows;
+  private readonly stateTensor: ort.Tensor;
+  /** What the latest step returned, as `next` rows (each call's output is copied into it). */
+  private readonly next: BatchRows;
+  /** The three models' inputs, one tensor per name, or null where the fused step model runs. */
+  private readonly threeFeeds: Record<string, ort.Tensor> | null;
+  /** The latest actions [N * 45]. */
+  private readonly actions: Float32Array;
   private readonly neutralAction: Float32Array;
   private readonly neutralDescription: Float32Array;
   private readonly action = new Float64Array(45);
@@ -191,32 +194,28 @@ export class AgentPool {
     this.n = options.size ?? 1;
     if (!Number.isInteger(this.n) || this.n < 1)
       throw new Error(`pool size must be a positive integer, not ${options.size}`);
-    this.sizes = { h: m.sizes.h, g: m.sizes.g, z: m.sizes.z };
     this.codec = createCodec(
       Int32Array.from(m.codec.joints, (j) => rig.index(j)),
       m.codec.neutral.flat(),
       m.codec.ranges.flat(),
     );
-    const f = (k: number) => new Float32Array(this.n * k);
-    this.buf = {
-      objective: f(6),
-      description: f(42),
-      action_prev: f(45),
-      h_prev: f(this.sizes.h),
-      g_prev: f(this.sizes.g),
-      z_prev: f(this.sizes.z),
-      noise: f(this.sizes.z),
-    };
-    this.feeds = Object.fromEntries(
-      Object.entries(this.buf).map(([k, v]) => [
-        k,
-        new ort.Tensor('float32', v, [this.n, v.length / this.n]),
-      ]),
-    );
-    const step = models.step && options.fused !== false ? m.models.step! : null;
-    this.stepFeeds = step
-      ? Object.fromEntries(step.inputs.map((t) => [t.name, this.feeds[t.name]]))
-      : null;
+    const fused = models.step && options.fused !== false;
+    const layout = fused ? m.models.step!.layout : stepParts(m);
+    this.state = new BatchRows(this.n, layout.state);
+    this.stateTensor = new ort.Tensor('float32', this.state.data, [this.n, this.state.width]);
+    this.next = new BatchRows(this.n, layout.next);
+    this.threeFeeds = fused
+      ? null
+      : Object.fromEntries(
+          [
+            ...layout.state,
+            ...(this.state.has('description') ? [] : [{ name: 'description', size: 42 }]),
+          ].map((p) => [
+            p.name,
+            new ort.Tensor('float32', new Float32Array(this.n * p.size), [this.n, p.size]),
+          ]),
+        );
+    this.actions = new Float32Array(this.n * 45);
     const neutralAction = encodeAction(this.codec, this.codec.neutral);
     this.neutralAction = Float32Array.from(neutralAction);
     this.neutralDescription = Float32Array.from(describeLocalPose(rig, rig.neutral));
@@ -236,7 +235,10 @@ export class AgentPool {
   }
 
   static async load(read: ModelReader, rig: Rig, options: PoolOptions = {}): Promise<AgentPool> {
-    return new AgentPool(rig, await loadModels(read, rig), options);
+    const size = options.size ?? 1;
+    if (!Number.isInteger(size) || size < 1)
+      throw new Error(`pool size must be a positive integer, not ${options.size}`);
+    return new AgentPool(rig, await loadModels(read, rig, size), options);
   }
 
   get manifest() {
@@ -245,27 +247,28 @@ export class AgentPool {
 
   /** @internal the recurrent state of agent i back to the start of a gesture from rest. */
   resetState(i: number): void {
-    const { h, g, z } = this.sizes;
-    this.buf.h_prev.fill(0, i * h, (i + 1) * h);
-    this.buf.g_prev.fill(0, i * g, (i + 1) * g);
-    this.buf.z_prev.fill(0, i * z, (i + 1) * z);
-    this.buf.action_prev.set(this.neutralAction, i * 45);
-    this.buf.description.set(this.neutralDescription, i * 42);
+    for (const k of ['h_prev', 'g_prev', 'z_prev'] as const) this.state.row(k, i).fill(0);
+    this.state.row('action_prev', i).set(this.neutralAction);
+    if (this.state.has('description'))
+      this.state.row('description', i).set(this.neutralDescription);
   }
 
   /** Advances every busy agent by one frame. Resolves once poses and events are updated. */
   async step(): Promise<void> {
     const busy = this.agents.filter((a) => a.active);
     if (busy.length === 0) return;
-    const objective = this.buf.objective;
     for (const agent of busy) {
       const a = agent.active!;
       a.t += 1;
-      for (let k = 0; k < 5; k++) objective[agent.index * 6 + k] = a.head[k];
-      objective[agent.index * 6 + 5] = a.t / a.frames;
+      const objective = this.state.row('objective', agent.index);
+      for (let k = 0; k < 5; k++) objective[k] = a.head[k];
+      objective[5] = a.t / a.frames;
     }
     if (this.sampler)
-      for (let i = 0; i < this.buf.noise.length; i++) this.buf.noise[i] = this.sampler.normal();
+      for (let i = 0; i < this.n; i++) {
+        const noise = this.state.row('noise', i);
+        for (let k = 0; k < noise.length; k++) noise[k] = this.sampler.normal();
+      }
     await this.runModels(busy);
     for (const agent of busy) agent.advance();
   }
@@ -283,11 +286,17 @@ export class AgentPool {
       throw new Error(
         `stepObjectives: expected ${this.n * 6} objective numbers, got ${objectives.length}`,
       );
-    this.buf.objective.set(objectives);
-    if (noise) this.buf.noise.set(noise);
-    else this.buf.noise.fill(0);
+    const z = this.manifest.sizes.z;
+    if (noise && noise.length !== this.n * z)
+      throw new Error(`stepObjectives: expected ${this.n * z} noise numbers, got ${noise.length}`);
+    for (let i = 0; i < this.n; i++) {
+      const objective = this.state.row('objective', i);
+      for (let k = 0; k < 6; k++) objective[k] = objectives[i * 6 + k];
+      const row = this.state.row('noise', i);
+      for (let k = 0; k < z; k++) row[k] = noise ? noise[i * z + k] : 0;
+    }
     await this.runModels(this.agents);
-    return this.buf.action_prev;
+    return this.actions;
   }
 
   /**
@@ -295,53 +304,63 @@ export class AgentPool {
    * no state, pose or event updated (what the models cost, apart from the JavaScript around them).
    */
   async inferOnly(): Promise<void> {
-    const r = await this.infer();
-    for (const t of [r.h, r.g, r.z, r.alpha, r.beta]) t.dispose();
+    await this.infer();
   }
 
-  /** h, g, z, alpha and beta for the batch: one fused call, or the three models in turn. */
-  private async infer(): Promise<Record<'h' | 'g' | 'z' | 'alpha' | 'beta', ort.Tensor>> {
+  /** The `next` rows for the batch: one fused call, or the three models in turn. */
+  private async infer(): Promise<BatchRows> {
+    if (!this.threeFeeds) {
+      const out = await this.models.step!.run({ state: this.stateTensor });
+      this.next.data.set(out.next.data as Float32Array);
+      out.next.dispose();
+      return this.next;
+    }
+    // The three files read one tensor per name: copy each part of the state rows into its own.
+    const feeds = this.threeFeeds;
+    for (const p of this.state.layout) {
+      const dst = feeds[p.name].data as Float32Array;
+      for (let i = 0; i < this.n; i++) dst.set(this.state.row(p.name, i), i * p.size);
+    }
     const s = this.models.sessions;
-    const portrayal = this.manifest.posteriorInput === 'portrayal';
-    if (this.stepFeeds) {
-      const out = await this.models.step!.run(this.stepFeeds);
-      if (portrayal) {
-        this.buf.description.set(out.description.data as Float32Array);
-        out.description.dispose();
-      }
-      return out as Record<'h' | 'g' | 'z' | 'alpha' | 'beta', ort.Tensor>;
+    const next = this.next;
+    const take = (t: ort.Tensor, name: string) => {
+      const src = t.data as Float32Array;
+      const size = src.length / this.n;
+      for (let i = 0; i < this.n; i++)
+        next.row(name, i).set(src.subarray(i * size, (i + 1) * size));
+      t.dispose();
+    };
+    if (next.has('description')) {
+      const out = await s.portrayal.run({ objective: feeds.objective });
+      (feeds.description.data as Float32Array).set(out.description.data as Float32Array);
+      take(out.description, 'description');
     }
-    if (portrayal) {
-      const out = await s.portrayal.run({ objective: this.feeds.objective });
-      this.buf.description.set(out.description.data as Float32Array);
-      out.description.dispose();
-    }
-    const b = await s.behaviour.run(this.feeds);
+    const b = await s.behaviour.run(feeds);
     const p = await s.animation.run({ h: b.h, g: b.g, z: b.z });
-    return { h: b.h, g: b.g, z: b.z, alpha: p.alpha, beta: p.beta };
+    for (const k of ['h', 'g', 'z', 'alpha', 'beta'] as const) take(k in b ? b[k] : p[k], k);
+    return next;
   }
 
   private async runModels(agents: GestureAgent[]): Promise<void> {
-    const r = await this.infer();
-    const alpha = r.alpha.data as Float32Array,
-      betaP = r.beta.data as Float32Array;
-    const { h, g, z } = this.sizes;
+    const next = await this.infer();
+    const portrayal = this.manifest.posteriorInput === 'portrayal';
     for (const agent of agents) {
       const i = agent.index;
-      this.buf.h_prev.set((r.h.data as Float32Array).subarray(i * h, (i + 1) * h), i * h);
-      this.buf.g_prev.set((r.g.data as Float32Array).subarray(i * g, (i + 1) * g), i * g);
-      this.buf.z_prev.set((r.z.data as Float32Array).subarray(i * z, (i + 1) * z), i * z);
+      for (const k of ['h', 'g', 'z'] as const) this.state.row(`${k}_prev`, i).set(next.row(k, i));
+      const alpha = next.row('alpha', i),
+        betaP = next.row('beta', i),
+        actionPrev = this.state.row('action_prev', i);
       for (let k = 0; k < 45; k++) {
-        const al = alpha[i * 45 + k],
-          be = betaP[i * 45 + k];
-        const v = this.sampler ? this.sampler.beta(al, be) : al / (al + be);
+        const v = this.sampler
+          ? this.sampler.beta(alpha[k], betaP[k])
+          : alpha[k] / (alpha[k] + betaP[k]);
         this.action[k] = v;
-        this.buf.action_prev[i * 45 + k] = v;
+        actionPrev[k] = v;
+        this.actions[i * 45 + k] = v;
       }
       poseFromAction(this.rig, this.codec, this.action, agent.pose);
       this.describe(agent.pose, this.learned, this.scratch);
-      if (this.manifest.posteriorInput === 'previous-real-description')
-        this.buf.description.set(this.learned, i * 42);
+      if (!portrayal) this.state.row('description', i).set(this.learned);
       // Presentation layers, which the models never see: the eyes and fingers (outside the
       // action) and the optional aim correction.
       const a = agent.active;
@@ -362,6 +381,5 @@ export class AgentPool {
         this.describe(agent.pose, agent.description, this.scratch);
       } else agent.description.set(this.learned);
     }
-    for (const t of [r.h, r.g, r.z, r.alpha, r.beta]) t.dispose();
   }
 }

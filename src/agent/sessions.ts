@@ -46,7 +46,15 @@ function configureOrt(): void {
   configured = true;
 }
 
-export async function loadModels(read: ModelReader, rig: Rig): Promise<AgentModels> {
+/**
+ * `batch` fixes the models' batch dimension B (a pool always runs the same number of agents):
+ * onnxruntime then folds the graph's shape arithmetic once, which saves about 6 us a call.
+ */
+export async function loadModels(
+  read: ModelReader,
+  rig: Rig,
+  batch?: number,
+): Promise<AgentModels> {
   configureOrt();
   let parsed: unknown;
   const text = new TextDecoder().decode(await read('agent.json'));
@@ -74,6 +82,7 @@ export async function loadModels(read: ModelReader, rig: Rig): Promise<AgentMode
       session = await ort.InferenceSession.create(bytes, {
         executionProviders: ['wasm'],
         graphOptimizationLevel: 'all',
+        ...(batch === undefined ? {} : { freeDimensionOverrides: { B: batch } }),
       });
     } catch (e) {
       throw new ManifestError(

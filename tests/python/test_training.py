@@ -129,7 +129,10 @@ def test_export_matches_torch_and_the_contract(procedural_dataset, tmp_path):
     assert manifest["evaluation"]["parityMaxAbsDiff"] < 1e-4
     assert manifest["rigSha256"] == load_rig().sha256
     assert manifest["training"]["sampleEpisodes"] == 4
-    assert [t["name"] for t in manifest["models"]["step"]["inputs"]] == [
+    step = manifest["models"]["step"]
+    assert [t["name"] for t in step["inputs"]] == ["state"]
+    assert [t["name"] for t in step["outputs"]] == ["next"]
+    assert [p["name"] for p in step["layout"]["state"]] == [
         "objective",
         "action_prev",
         "h_prev",
@@ -137,14 +140,11 @@ def test_export_matches_torch_and_the_contract(procedural_dataset, tmp_path):
         "z_prev",
         "noise",
     ]
-    assert [t["name"] for t in manifest["models"]["step"]["outputs"]] == [
-        "description",
-        "h",
-        "g",
-        "z",
-        "alpha",
-        "beta",
-    ]
+    assert [p["name"] for p in step["layout"]["next"]] == ["description", "h", "g", "z", "alpha", "beta"]
+    for row, tensor in (("state", step["inputs"][0]), ("next", step["outputs"][0])):
+        assert tensor["shape"][1] == sum(p["size"] for p in step["layout"][row])
+    # One node per GRU cell, where torch's GRUCell export is a dozen: the runtime pays per node.
+    assert sum(n.op_type == "GRU" for n in onnx.load(str(out / "step.onnx")).graph.node) == 2
     for name in ("portrayal", "behaviour", "animation", "step"):
         model = onnx.load(str(out / f"{name}.onnx"))
         assert model.opset_import[0].version >= 17
@@ -154,6 +154,21 @@ def test_export_matches_torch_and_the_contract(procedural_dataset, tmp_path):
     assert not list(out.glob("*.tmp"))
     vectors = json.loads((tmp_path / "parity.json").read_text())
     assert len(vectors["actions"]) == 100
+
+
+def test_single_state_step_takes_the_real_description_in_its_state_row(tmp_path):
+    from rlanimate.codec import default_codec
+    from rlanimate.models import Agent
+
+    torch.manual_seed(3)
+    rig = load_rig()
+    config = TrainConfig(epochs=1, variant="single-state", model=TINY)
+    manifest = export(Agent(TINY, "single-state"), rig, default_codec(rig), config, tmp_path, {}, {})
+    step = manifest["models"]["step"]
+    assert manifest["posteriorInput"] == "previous-real-description"
+    assert [p["name"] for p in step["layout"]["state"]][:2] == ["objective", "description"]
+    assert "description" not in [p["name"] for p in step["layout"]["next"]]
+    assert manifest["evaluation"]["parityMaxAbsDiff"] < 1e-4
 
 
 def test_single_dynamics_export_is_refused_clearly(procedural_dataset, tmp_path):

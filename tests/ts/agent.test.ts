@@ -211,13 +211,59 @@ describe('the fused step model', () => {
     }
     expect(worst).toBeLessThan(1e-5);
   });
-  it('refuses a manifest whose step model has the wrong inputs', async () => {
+  const withStep = async (edit: (step: any) => void) => {
     const d = mkdtempSync(join(tmpdir(), 'rlanimate-step-'));
     cpSync(dir, d, { recursive: true });
     const m = JSON.parse(readFileSync(join(d, 'agent.json'), 'utf8'));
-    m.models.step.inputs = m.models.step.inputs.slice(1);
+    edit(m.models.step);
     writeFileSync(join(d, 'agent.json'), JSON.stringify(m));
-    await expect(load(d)).rejects.toThrow(/the fused step model must map \[objective,/);
+    return load(d);
+  };
+  it('refuses a manifest whose step model has the wrong inputs', async () => {
+    await expect(withStep((s) => (s.inputs[0].name = 'objective'))).rejects.toThrow(
+      /the fused step model must map one packed row, state, to one, next/,
+    );
+  });
+  it('refuses a step layout that leaves a part out, sizes one wrongly, or does not add up', async () => {
+    await expect(withStep((s) => s.layout.state.pop())).rejects.toThrow(
+      /the step's state row holds \[objective,action_prev,h_prev,g_prev,z_prev\], expected/,
+    );
+    await expect(withStep((s) => (s.layout.next[1].size = 9))).rejects.toThrow(
+      /the step's next row gives h 9 numbers, expected 8/,
+    );
+    await expect(withStep((s) => (s.inputs[0].shape[1] = 74))).rejects.toThrow(
+      /the step's state is \[B, 74\], but its layout adds up to 75/,
+    );
+  });
+  it('reads its rows by the layout, in whatever order agent.json gives the parts', async () => {
+    // Reordering the layout without re-exporting the model must change the actions: the
+    // runtime follows the manifest rather than assuming an order.
+    const parity = loadFixture('agent-tiny/parity.json');
+    const swapped = await withStep((s) => s.layout.state.reverse());
+    const a = await swapped.stepObjectives(parity.objectives[0], parity.noise[0]);
+    expect(
+      Math.max(...Array.from(a, (v, k) => Math.abs(v - parity.actions[0][k]))),
+    ).toBeGreaterThan(1e-3);
+  });
+});
+
+describe('a single-state agent (it feeds back the real description)', () => {
+  const single = join(repoRoot, 'tests/fixtures/agent-tiny-single-state');
+  it.each([
+    ['the fused step model', true],
+    ['the three files', false],
+  ])('reproduces torch over 100 steps through %s', async (_name, fused) => {
+    const parity = loadFixture('agent-tiny-single-state/parity.json');
+    const pool = await load(single, { fused });
+    expect(pool.manifest.posteriorInput).toBe('previous-real-description');
+    expect(pool.models.step !== null && fused).toBe(fused);
+    let worst = 0;
+    for (let t = 0; t < parity.steps; t++) {
+      const actions = await pool.stepObjectives(parity.objectives[t], parity.noise[t]);
+      for (let k = 0; k < 45; k++)
+        worst = Math.max(worst, Math.abs(actions[k] - parity.actions[t][k]));
+    }
+    expect(worst).toBeLessThan(1e-4);
   });
 });
 

@@ -27,6 +27,7 @@ from .environment import FKEnvironment
 from .hand_shapes import hand_shapes
 from .models import ACTION_SIZE, DESCRIPTION_SIZE, OBJECTIVE_SIZE, Agent, BehaviourState
 from .rig import Rig
+from .step_export import PackedStep, onnx_step_rollout, step_contract, step_layout
 
 OPSET = 17
 FORMAT_VERSION = 1
@@ -59,40 +60,6 @@ class _Animation(nn.Module):
     def forward(self, h, g, z):
         p = self.m(BehaviourState(h, g, z))
         return p.alpha, p.beta
-
-
-class _Step(nn.Module):
-    """The three models fused into one graph, so the runtime makes one call per frame instead of
-    three (each onnxruntime-web call has a fixed cost). A portrayal agent's step computes d from o
-    inside; a single-state agent's takes the previous real description as an input."""
-
-    def __init__(self, agent: Agent, posterior: str):
-        super().__init__()
-        self.agent = agent
-        self.uses_portrayal = posterior == "portrayal"
-
-    def forward(self, objective, *rest):
-        if self.uses_portrayal:
-            action_prev, h_prev, g_prev, z_prev, noise = rest
-            description = self.agent.portrayal(objective)
-        else:
-            description, action_prev, h_prev, g_prev, z_prev, noise = rest
-        step = self.agent.behaviour(
-            BehaviourState(h_prev, g_prev, z_prev), objective, description, action_prev, noise
-        )
-        p = self.agent.animation(step.state)
-        out = (step.state.h, step.state.g, step.state.z, p.alpha, p.beta)
-        return (description, *out) if self.uses_portrayal else out
-
-
-def step_contract(spec: dict, posterior: str) -> dict:
-    """The fused step's inputs and outputs, named as in the three files."""
-    b = spec["behaviour"]["inputs"]
-    inputs = {k: n for k, n in b.items() if posterior != "portrayal" or k != "description"}
-    outputs = {**spec["behaviour"]["outputs"], **spec["animation"]["outputs"]}
-    if posterior == "portrayal":
-        outputs = {"description": DESCRIPTION_SIZE, **outputs}
-    return {"inputs": inputs, "outputs": outputs}
 
 
 def contract(agent: Agent) -> dict[str, dict]:
@@ -251,32 +218,6 @@ def onnx_rollout(model_dir: Path, vectors: dict, env: FKEnvironment, posterior_i
     return np.stack(out)
 
 
-def onnx_step_rollout(model_dir: Path, vectors: dict, env: FKEnvironment, posterior_input: str) -> np.ndarray:
-    """The same rollout through the fused step.onnx; returns its actions [steps, 45]."""
-    import onnxruntime as ort
-
-    opts = ort.SessionOptions()
-    opts.intra_op_num_threads = 1
-    sess = ort.InferenceSession(str(model_dir / "step.onnx"), opts, providers=["CPUExecutionProvider"])
-    names = [o.name for o in sess.get_outputs()]
-    state = {
-        i.name: np.zeros((1, i.shape[1]), np.float32) for i in sess.get_inputs() if i.name.endswith("_prev")
-    }
-    state["action_prev"] = env.neutral_action[None].numpy().astype(np.float32)
-    d_real = env.neutral_description[None].numpy().astype(np.float32)
-    out = []
-    for o, noise in zip(vectors["objectives"], vectors["noise"], strict=True):
-        feeds = {"objective": np.asarray([o], np.float32), "noise": np.asarray([noise], np.float32), **state}
-        if posterior_input != "portrayal":
-            feeds["description"] = d_real
-        r = dict(zip(names, sess.run(None, feeds), strict=True))
-        a = (r["alpha"] / (r["alpha"] + r["beta"])).astype(np.float32)
-        state = {"h_prev": r["h"], "g_prev": r["g"], "z_prev": r["z"], "action_prev": a}
-        d_real = env.describe(torch.from_numpy(a)).numpy()
-        out.append(a[0])
-    return np.stack(out)
-
-
 def manifest(
     agent: Agent,
     rig: Rig,
@@ -345,15 +286,16 @@ def export(
         _export_one(wrapper(agent), spec[name], out / f"{name}.onnx")
     env = FKEnvironment(rig, codec)
     posterior = "previous-real-description" if config.variant == "single-state" else "portrayal"
-    step_spec = step_contract(spec, posterior)
-    _export_one(_Step(agent, posterior), step_spec, out / "step.onnx")
+    layout = step_layout(spec["behaviour"]["outputs"], posterior)
+    step_spec = step_contract(layout)
+    _export_one(PackedStep(agent, layout), step_spec, out / "step.onnx")
     vectors = parity_rollout(agent, env, 100, seed=config.seed)
     ort_actions = onnx_rollout(out, vectors, env, posterior)
     diff = float(np.abs(ort_actions - np.asarray(vectors["actions"])).max())
     if diff > 1e-4:
         raise ValueError(f"onnxruntime and torch disagree by {diff:.2e} over 100 steps (limit 1e-4)")
     step_diff = float(
-        np.abs(onnx_step_rollout(out, vectors, env, posterior) - np.asarray(vectors["actions"])).max()
+        np.abs(onnx_step_rollout(out, vectors, env, layout) - np.asarray(vectors["actions"])).max()
     )
     if step_diff > 1e-4:
         raise ValueError(
@@ -362,7 +304,7 @@ def export(
     data = manifest(
         agent, rig, codec, config, out, training, {**evaluation, "parityMaxAbsDiff": max(diff, step_diff)}
     )
-    data["models"]["step"] = _model_entry(out, "step", step_spec)
+    data["models"]["step"] = {**_model_entry(out, "step", step_spec), "layout": layout}
     if hand_shapes is not None:
         data["handShapes"] = hand_shapes
     if fixture is not None:
@@ -397,7 +339,7 @@ def model_card(m: dict) -> str:
         f"- ONNX parity (onnxruntime vs torch, 100 steps, the three files and the fused `step.onnx`): "
         f"max abs diff {m['evaluation'].get('parityMaxAbsDiff'):.2e}",
         "- files: `portrayal.onnx`, `behaviour.onnx`, `animation.onnx` (the paper's three models) and "
-        "`step.onnx` (the three fused, one call a frame; the runtime's default)"
+        "`step.onnx` (the three fused, one packed input and output row per agent, one call a frame; the runtime's default)"
         + (
             f"; hand shapes: the mean finger poses of `{t.get('data')}`'s training clips"
             if m.get("handShapes")

@@ -1,5 +1,6 @@
-"""Writes tests/fixtures/agent-tiny/: a tiny agent with seeded, untrained weights exported to the
-ONNX contract, with the parity vectors the runtime tests replay (torch's actions over 100 steps).
+"""Writes tests/fixtures/agent-tiny/ and agent-tiny-single-state/: tiny agents with seeded,
+untrained weights exported to the ONNX contract, with the parity vectors the runtime tests replay
+(torch's actions over 100 steps).
 
 Run: python -m rlanimate.fixture_agent
 """
@@ -16,23 +17,25 @@ from .export import export
 from .models import Agent
 from .rig import load_rig
 
-OUT = Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "agent-tiny"
+FIXTURES = Path(__file__).resolve().parents[2] / "tests" / "fixtures"
 TINY = ModelConfig(task_size=8, behaviour_size=8, stochastic_size=4, hidden_size=16)
 
 
 def main() -> None:
-    torch.manual_seed(5)
     rig = load_rig()
     codec = default_codec(rig)
-    config = TrainConfig(epochs=1, seed=5, model=TINY)
-    agent = Agent(TINY, "rlanimate")
     training = {
         "command": "python -m rlanimate.fixture_agent",
         "note": "untrained weights, for runtime tests",
         "meanFrames": {"point": 60, "wave": 80},
     }
-    export(agent, rig, codec, config, OUT, training, {}, fixture=OUT / "parity.json")
-    print(f"wrote {OUT}")
+    # The single-state ablation feeds back the real description: the runtime's other path.
+    for variant, name in (("rlanimate", "agent-tiny"), ("single-state", "agent-tiny-single-state")):
+        torch.manual_seed(5)
+        config = TrainConfig(epochs=1, seed=5, model=TINY, variant=variant)
+        out = FIXTURES / name
+        export(Agent(TINY, variant), rig, codec, config, out, training, {}, fixture=out / "parity.json")
+        print(f"wrote {out}")
 
 
 if __name__ == "__main__":

@@ -135,10 +135,13 @@ class AnimationModel(nn.Module):
             task + config.behaviour_size + config.stochastic_size, config.hidden_size, 2 * ACTION_SIZE
         )
 
+    def concentrations(self, state: BehaviourState) -> torch.Tensor:
+        """alpha then beta, side by side [.., 2A]: one tensor, so an exported graph needs no split."""
+        return F.softplus(self.net(torch.cat(state, -1))) + 1.0
+
     def forward(self, state: BehaviourState) -> BetaParams:
-        raw = self.net(torch.cat(state, -1))
-        a, b = raw.chunk(2, dim=-1)
-        return BetaParams(F.softplus(a) + 1.0, F.softplus(b) + 1.0)
+        alpha, beta = self.concentrations(state).chunk(2, dim=-1)
+        return BetaParams(alpha, beta)
 
 
 class Agent(nn.Module):
