@@ -12,17 +12,28 @@ import { loadFixture, repoRoot } from './helpers.ts';
 const dir = join(repoRoot, 'tests/fixtures/agent-tiny');
 const load = async (d = dir, options = {}) => AgentPool.load(directoryReader(d), rig, options);
 
+/** The largest difference from torch's actions over a parity fixture's steps. */
+interface Parity {
+  steps: number;
+  objectives: number[][];
+  noise: number[][];
+  actions: number[][];
+}
+async function worstParityDiff(pool: AgentPool, parity: Parity) {
+  let worst = 0;
+  for (let t = 0; t < parity.steps; t++) {
+    const actions = await pool.stepObjectives(parity.objectives[t], parity.noise[t]);
+    for (let k = 0; k < 45; k++)
+      worst = Math.max(worst, Math.abs(actions[k] - parity.actions[t][k]));
+  }
+  return worst;
+}
+
 describe('AgentPool on the tiny fixture agent', () => {
   it('reproduces torch over 100 steps within 1e-4', async () => {
     const parity = loadFixture('agent-tiny/parity.json');
     const pool = await load();
-    let worst = 0;
-    for (let t = 0; t < parity.steps; t++) {
-      const actions = await pool.stepObjectives(parity.objectives[t], parity.noise[t]);
-      for (let k = 0; k < 45; k++)
-        worst = Math.max(worst, Math.abs(actions[k] - parity.actions[t][k]));
-    }
-    expect(worst).toBeLessThan(1e-4);
+    expect(await worstParityDiff(pool, parity)).toBeLessThan(1e-4);
   });
 
   it('steps a batch of agents and keeps each its own state', async () => {
@@ -257,13 +268,7 @@ describe('a single-state agent (it feeds back the real description)', () => {
     const pool = await load(single, { fused });
     expect(pool.manifest.posteriorInput).toBe('previous-real-description');
     expect(pool.models.step !== null && fused).toBe(fused);
-    let worst = 0;
-    for (let t = 0; t < parity.steps; t++) {
-      const actions = await pool.stepObjectives(parity.objectives[t], parity.noise[t]);
-      for (let k = 0; k < 45; k++)
-        worst = Math.max(worst, Math.abs(actions[k] - parity.actions[t][k]));
-    }
-    expect(worst).toBeLessThan(1e-4);
+    expect(await worstParityDiff(pool, parity)).toBeLessThan(1e-4);
   });
 });
 
