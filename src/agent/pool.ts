@@ -191,9 +191,7 @@ export class AgentPool {
     options: PoolOptions,
   ) {
     const m = models.manifest;
-    this.n = options.size ?? 1;
-    if (!Number.isInteger(this.n) || this.n < 1)
-      throw new Error(`pool size must be a positive integer, not ${options.size}`);
+    this.n = options.size ?? 1; // checked by load()
     this.codec = createCodec(
       Int32Array.from(m.codec.joints, (j) => rig.index(j)),
       m.codec.neutral.flat(),

@@ -36,6 +36,13 @@ describe('AgentPool on the tiny fixture agent', () => {
     expect(await worstParityDiff(pool, parity)).toBeLessThan(1e-4);
   });
 
+  it('refuses a pool size that is not a positive integer', async () => {
+    for (const size of [0, 2.5, -1])
+      await expect(load(dir, { size })).rejects.toThrow(
+        `pool size must be a positive integer, not ${size}`,
+      );
+  });
+
   it('steps a batch of agents and keeps each its own state', async () => {
     const pool = await load(dir, { size: 3 });
     pool.agents[0].point({ target: [1, 0.5, 1.5] });
