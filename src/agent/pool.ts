@@ -159,6 +159,13 @@ export class GestureAgent {
   }
 }
 
+/** Each recurrent output and the input it feeds on the next step (named pairs: no string built per frame). */
+const RECURRENT = [
+  ['h', 'h_prev'],
+  ['g', 'g_prev'],
+  ['z', 'z_prev'],
+] as const;
+
 export class AgentPool {
   readonly agents: GestureAgent[];
   readonly codec: ActionCodec;
@@ -344,7 +351,7 @@ export class AgentPool {
     const portrayal = this.manifest.posteriorInput === 'portrayal';
     for (const agent of agents) {
       const i = agent.index;
-      for (const k of ['h', 'g', 'z'] as const) this.state.row(`${k}_prev`, i).set(next.row(k, i));
+      for (const [out, prev] of RECURRENT) this.state.row(prev, i).set(next.row(out, i));
       const alpha = next.row('alpha', i),
         betaP = next.row('beta', i),
         actionPrev = this.state.row('action_prev', i);
