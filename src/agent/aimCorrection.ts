@@ -3,10 +3,12 @@
  * points near the target (within AIM_FULL_DEG), the upper arm is turned the rest of the way by
  * IK (rig/aim.ts); beyond AIM_NONE_DEG (at rest, or turned away) nothing changes, and in
  * between the correction fades in. Stateless per frame, so it cannot drift, and it leaves the
- * agent's recurrent state alone: the models still see their own actions. On the procedural
- * held-out points (learned: wrist jerk 47 m/s^3, apex error up to 21 degrees) a 20-45 degree band
- * leaves at most 0.22 degrees and jerk 126; this 15-60 band at most 1.3 degrees and jerk 104;
- * wider bands (10-60, 15-70) start correcting arms still on their way and move the apex.
+ * agent's recurrent state alone: the models still see their own actions. The band was chosen
+ * on the procedural held-out points with an earlier agent (before session 6; learned: wrist jerk
+ * 47 m/s^3, apex error up to 21 degrees): a 20-45 degree band left at most 0.22 degrees and jerk
+ * 126; this 15-60 band at most 1.3 degrees and jerk 104; wider bands (10-60, 15-70) started
+ * correcting arms still on their way and moved the apex. The shipped agent's apex errors there,
+ * uncorrected, are 2.3 to 10.1 degrees (`npx rlanimate eval`).
  */
 import { aimArm } from '../rig/aim.ts';
 import { createPoseBuffers, fkRig, type PoseBuffers } from '../rig/fk.ts';

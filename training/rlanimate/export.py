@@ -101,6 +101,15 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
+def _shown(path: Path) -> str:
+    """A path as a checked-in file records it: relative to the working directory when inside it, so
+    the file does not name the machine it was written on."""
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
 def _atomic_write(path: Path, data: bytes) -> None:
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_bytes(data)
@@ -313,7 +322,7 @@ def export(
             fixture,
             (
                 json.dumps(
-                    {"models": str(out), "manifestSha256": None, "posteriorInput": posterior, **vectors}
+                    {"models": _shown(out), "manifestSha256": None, "posteriorInput": posterior, **vectors}
                 )
                 + "\n"
             ).encode(),
