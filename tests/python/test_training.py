@@ -118,7 +118,8 @@ def test_hand_shapes_are_the_clips_mean_finger_poses(procedural_dataset):
     assert abs(curl(shapes["wave"]["left"][middle]) - curl(neutral)) < 0.05
 
 
-def test_export_matches_torch_and_the_contract(procedural_dataset, tmp_path):
+def test_export_matches_torch_and_the_contract(procedural_dataset, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # the fixture names its models folder relative to here
     trainer = train_mod.train(procedural_dataset, tmp_path / "run", tiny(), progress=False, eval_every=0)
     out = tmp_path / "models"
     state = trainer.state_dict()
@@ -154,6 +155,7 @@ def test_export_matches_torch_and_the_contract(procedural_dataset, tmp_path):
     assert not list(out.glob("*.tmp"))
     vectors = json.loads((tmp_path / "parity.json").read_text())
     assert len(vectors["actions"]) == 100
+    assert vectors["models"] == "models"
 
 
 def test_single_state_step_takes_the_real_description_in_its_state_row(tmp_path):
