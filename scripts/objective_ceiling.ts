@@ -43,6 +43,9 @@ const keep = Number(values.keep),
   drawSeed = Number(values['draw-seed']);
 if (!Number.isInteger(keep) || keep < 4)
   throw new Error(`--keep must be an integer >= 4, not ${values.keep}`);
+for (const flag of ['seed', 'draw-seed'] as const)
+  if (!Number.isInteger(Number(values[flag])))
+    throw new Error(`--${flag} must be an integer, not ${values[flag]}`);
 const MAX_DRAWS = 400 * keep; // a length is rarely that unlikely; stop rather than loop forever
 const JOINTS = 10;
 const mean = (xs: number[]) => xs.reduce((a, b) => a + b, 0) / xs.length;
