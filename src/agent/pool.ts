@@ -252,7 +252,7 @@ export class AgentPool {
 
   /** @internal the recurrent state of agent i back to the start of a gesture from rest. */
   resetState(i: number): void {
-    for (const k of ['h_prev', 'g_prev', 'z_prev'] as const) this.state.row(k, i).fill(0);
+    for (const [, prev] of RECURRENT) this.state.row(prev, i).fill(0);
     this.state.row('action_prev', i).set(this.neutralAction);
     if (this.state.has('description'))
       this.state.row('description', i).set(this.neutralDescription);
