@@ -25,7 +25,7 @@ import type { Clip } from '../src/data/clip.ts';
 import { proceduralDataset } from '../src/data/dataset.ts';
 import { proceduralPoint, proceduralWave } from '../src/data/procedural/generate.ts';
 import { SeededRandom } from '../src/data/random.ts';
-import { clipPositions } from '../src/eval/evaluateClips.ts';
+import { clipPositions } from '../src/data/clipPositions.ts';
 import { pointingErrorDeg, score, type PositionSequence } from '../src/metrics/index.ts';
 import { canonicalRig as rig } from '../src/rig/index.ts';
 import { pointDirection, shoulderRestPosition } from '../src/rig/objective.ts';

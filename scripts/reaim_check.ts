@@ -8,11 +8,11 @@
 import { parseArgs } from 'node:util';
 import { drawTarget } from '../src/data/procedural/generate.ts';
 import { SeededRandom } from '../src/data/random.ts';
-import { clipPositions } from '../src/eval/evaluateClips.ts';
+import { clipPositions } from '../src/data/clipPositions.ts';
 import { reaimClip } from '../src/import/augment.ts';
 import { importBatch } from '../src/import/importBatch.ts';
 import { listMotionFiles, readSource } from '../src/import/sourceFiles.ts';
-import { REAIM_RANGES } from '../src/data/importedDataset.ts';
+import { REAIM_RANGES } from '../src/import/importedDataset.ts';
 import { apexFrame, pointingErrorDeg } from '../src/metrics/index.ts';
 import { canonicalRig as rig } from '../src/rig/index.ts';
 

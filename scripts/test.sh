@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Runs every check: lint (eslint, prettier, ruff), type-check, pytest, the demo and library
-# builds and vitest; then prints
-# both runners' counts. Needs scripts/setup.sh to have run.
+# Runs every check: lint (eslint, prettier, ruff), type-check, import cycles (madge), pytest,
+# the demo and library builds and vitest; then prints both runners' counts. Needs
+# scripts/setup.sh to have run.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 mkdir -p test-results
@@ -17,6 +17,7 @@ step "prettier" npx prettier --check .
 step "ruff" .venv/bin/ruff check training tests/python
 step "ruff format" .venv/bin/ruff format --check training tests/python
 step "tsc" npx tsc --noEmit
+step "import cycles" npm run --silent cycles
 step "pytest" .venv/bin/python -m pytest -c training/pyproject.toml -p no:cacheprovider \
   --junit-xml=test-results/pytest.xml tests/python
 step "vite build" npx vite build --logLevel warn

@@ -4,12 +4,12 @@
  * the metrics. Exposes `window.rlanimateDemo` for automation.
  */
 import { Group, Raycaster, Vector2, Vector3 } from 'three';
-import { AgentPool, urlReader } from '../src/agent/index.ts';
+import { AgentPool, urlReader, type GestureAgent } from '../src/agent/index.ts';
 import { clipPoses, type Clip } from '../src/data/clip.ts';
 import { proceduralDataset } from '../src/data/dataset.ts';
 import { jitterMm, pointingErrorDeg, score, smoothness, SG_WINDOW } from '../src/metrics/index.ts';
 import { canonicalRig as rig, describeLocalPose } from '../src/rig/index.ts';
-import { positionsFromDescriptions } from '../src/eval/evaluateClips.ts';
+import { positionsFromDescriptions } from '../src/data/clipPositions.ts';
 import { importFile } from '../src/import/importFile.ts';
 import type { Arm } from '../src/rig/objective.ts';
 import { Character, fetchCharacter, mannequinModel, parseCharacter } from './characters.ts';
@@ -17,7 +17,6 @@ import { MetricsPanel, status } from './panel.ts';
 import { createStage } from './scene.ts';
 
 const MAX_CHARACTERS = 4;
-const FRAME_S = 1 / rig.fps;
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
 interface GestureResult {
@@ -182,7 +181,7 @@ async function importMotion(file: File): Promise<void> {
         : `waving, ${l.arm} arm`;
     await startReplay(imported.clip);
     status(
-      `Imported ${file.name} (${what}, ${l.frames} frames${imported.flags.length ? '; ' + imported.flags.join('; ') : ''}): the ghost on the left is the clip.`,
+      `Imported ${file.name} (${what}, ${l.frames} frames${imported.flags.length ? '; ' + imported.flags.map((f) => f.reason).join('; ') : ''}): the ghost on the left is the clip.`,
     );
   } catch (e) {
     status(`${file.name} could not be imported: ${(e as Error).message}`, true);
@@ -200,40 +199,42 @@ function updateReplay(): void {
   panel.setReplay(score(gen, ref), gen.frames >= SG_WINDOW ? smoothness(gen, ref) : null);
 }
 
-let stepping = false;
-let accumulator = 0;
 let last = performance.now();
+let handSpeed = 0;
+let steppedSinceFrame = false;
+
+/** After each agent step: the traces the metrics read, the hand's speed, and the replay. */
+function recordStep(stepped: readonly GestureAgent[]): void {
+  for (const c of characters) {
+    const a = pool!.agents[c.agentIndex];
+    if (stepped.includes(a)) traces[c.agentIndex].push(Float64Array.from(a.description));
+  }
+  const t = traces[0];
+  const n = t.length;
+  handSpeed =
+    n > 1
+      ? Math.hypot(
+          t[n - 1][21] - t[n - 2][21],
+          t[n - 1][22] - t[n - 2][22],
+          t[n - 1][23] - t[n - 2][23],
+        ) * rig.fps
+      : 0;
+  steppedSinceFrame = true;
+  updateReplay();
+}
 
 async function tick(now: number): Promise<void> {
-  accumulator = Math.min(accumulator + (now - last) / 1000, 0.25);
+  const delta = Math.max(0, now - last) / 1000; // a frame's timestamp may precede the last reading
   last = now;
-  if (pool && !stepping && accumulator >= FRAME_S) {
-    accumulator -= FRAME_S;
-    stepping = true;
-    const busy = pool.agents.map((a) => a.busy);
+  if (pool) {
+    // The agents step at 30 Hz whatever the display's rate; the characters show the poses
+    // interpolated between steps.
     const t0 = performance.now();
-    await pool.step();
-    const ms = performance.now() - t0;
-    for (const c of characters) {
-      const a = pool.agents[c.agentIndex];
-      c.update(a.pose);
-      if (busy[c.agentIndex]) traces[c.agentIndex].push(Float64Array.from(a.description));
-    }
-    if (busy.some(Boolean)) {
-      const t = traces[0];
-      const n = t.length;
-      const speed =
-        n > 1
-          ? Math.hypot(
-              t[n - 1][21] - t[n - 2][21],
-              t[n - 1][22] - t[n - 2][22],
-              t[n - 1][23] - t[n - 2][23],
-            ) * rig.fps
-          : 0;
-      panel.recordStep(ms, speed);
-      updateReplay();
-    }
-    stepping = false;
+    const steps = await pool.update(delta);
+    if (steps > 0 && steppedSinceFrame)
+      panel.recordStep((performance.now() - t0) / steps, handSpeed);
+    steppedSinceFrame = false;
+    for (const c of characters) c.update(pool.agents[c.agentIndex].displayPose);
   }
   panel.render();
   stage.controls.update();
@@ -312,6 +313,7 @@ async function main(): Promise<void> {
       aimCorrection: params.get('aim') !== 'learned',
     });
     pool.agents.forEach((a, i) => a.onEnd((e) => onGestureEnd(i, e)));
+    pool.onStep(recordStep);
     const m = pool.manifest;
     status(
       `Agent loaded (${m.variant}, trained on ${String(m.training.source ?? 'unknown data')}). Click to point.`,

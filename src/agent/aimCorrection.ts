@@ -1,16 +1,17 @@
 /**
- * Aim correction, a presentation layer over the learned pose: once the learned arm already
- * points near the target (within AIM_FULL_DEG), the upper arm is turned the rest of the way by
- * IK (rig/aim.ts); beyond AIM_NONE_DEG (at rest, or turned away) nothing changes, and in
- * between the correction fades in. Stateless per frame, so it cannot drift, and it leaves the
- * agent's recurrent state alone: the models still see their own actions. The band was chosen
- * on the procedural held-out points with an earlier agent (before session 6; learned: wrist jerk
- * 47 m/s^3, apex error up to 21 degrees): a 20-45 degree band left at most 0.22 degrees and jerk
- * 126; this 15-60 band at most 1.3 degrees and jerk 104; wider bands (10-60, 15-70) started
- * correcting arms still on their way and moved the apex. The shipped agent's apex errors there,
- * uncorrected, are 2.3 to 10.1 degrees (`npx rlanimate eval`).
+ * Aim correction, a presentation layer over the displayed pose: once the visible index finger
+ * (HandIndex1 to HandIndex4, with the hand shape applied) already points near the target
+ * (within AIM_FULL_DEG), the upper arm is turned the rest of the way by IK (rig/aim.ts); beyond
+ * AIM_NONE_DEG (at rest, or turned away) nothing changes, and in between the correction fades
+ * in. It aims the finger people see, the pointing error of record (docs/contract.md section 6),
+ * not the wrist-to-index-base line, which runs about 13 degrees off it. Stateless per frame, so
+ * it cannot drift, and it leaves the agent's recurrent state alone: the models still see their
+ * own actions. The 15-60 degree band was chosen on the procedural held-out points, measured on
+ * the wrist-to-index-base line: a 20-45 band left at most 0.22 degrees but more wrist jerk (126
+ * against 104 m/s^3); wider ones (10-60, 15-70) started correcting arms still on their way and
+ * moved the apex.
  */
-import { aimArm } from '../rig/aim.ts';
+import { aimArm, type AimRay } from '../rig/aim.ts';
 import { createPoseBuffers, fkRig, type PoseBuffers } from '../rig/fk.ts';
 import type { Arm } from '../rig/objective.ts';
 import { applyFraction } from '../rig/pose.ts';
@@ -19,6 +20,8 @@ import type { Rig } from '../rig/rig.ts';
 
 export const AIM_FULL_DEG = 15;
 export const AIM_NONE_DEG = 60;
+/** The visible index finger: from its base to its tip. */
+export const FINGER_RAY: AimRay = ['HandIndex1', 'HandIndex4'];
 
 const smoothstep = (x: number) => (x <= 0 ? 0 : x >= 1 ? 1 : x * x * (3 - 2 * x));
 
@@ -26,21 +29,30 @@ export class AimCorrector {
   private readonly aimed: Float64Array;
   private readonly buffers: PoseBuffers;
   private readonly d = new Float64Array(4);
+  private readonly base: Record<Arm, number>;
+  private readonly tip: Record<Arm, number>;
 
   constructor(private readonly rig: Rig) {
     this.aimed = new Float64Array(rig.joints.length * 4);
     this.buffers = createPoseBuffers(rig.joints.length);
+    this.base = { left: rig.index('LeftHandIndex1'), right: rig.index('RightHandIndex1') };
+    this.tip = { left: rig.index('LeftHandIndex4'), right: rig.index('RightHandIndex4') };
   }
 
-  /** Angle (degrees) between the hand's ray (wrist to index base) and the index-to-target line. */
+  /** Angle (degrees) between the visible finger (base to tip) and the base-to-target line. */
   errorDeg(pose: Float64Array, arm: Arm, target: ArrayLike<number>): number {
-    const side = arm === 'left' ? 'Left' : 'Right';
     const p = fkRig(this.rig, pose, this.buffers).positions;
-    const w = this.rig.index(`${side}Hand`) * 3,
-      i = this.rig.index(`${side}HandIndex1`) * 3;
-    const h = [p[i] - p[w], p[i + 1] - p[w + 1], p[i + 2] - p[w + 2]];
-    const t = [target[0] - p[i], target[1] - p[i + 1], target[2] - p[i + 2]];
-    const cos = (h[0] * t[0] + h[1] * t[1] + h[2] * t[2]) / (Math.hypot(...h) * Math.hypot(...t));
+    const b = this.base[arm] * 3,
+      t = this.tip[arm] * 3;
+    const fx = p[t] - p[b],
+      fy = p[t + 1] - p[b + 1],
+      fz = p[t + 2] - p[b + 2];
+    const gx = target[0] - p[b],
+      gy = target[1] - p[b + 1],
+      gz = target[2] - p[b + 2];
+    const cos =
+      (fx * gx + fy * gy + fz * gz) /
+      (Math.sqrt(fx * fx + fy * fy + fz * fz) * Math.sqrt(gx * gx + gy * gy + gz * gz));
     return (Math.acos(Math.min(1, Math.max(-1, cos))) * 180) / Math.PI;
   }
 
@@ -52,7 +64,16 @@ export class AimCorrector {
     if (weight === 0) return 0;
     const joint = this.rig.pointingArm[arm];
     this.aimed.set(pose);
-    aimArm(this.rig, this.aimed, arm === 'left' ? 'Left' : 'Right', joint, target, 12, 0.1);
+    aimArm(
+      this.rig,
+      this.aimed,
+      arm === 'left' ? 'Left' : 'Right',
+      joint,
+      target,
+      12,
+      0.1,
+      FINGER_RAY,
+    );
     // pose[joint] *= (pose[joint]^-1 aimed[joint])^weight
     inv(this.d, 0, pose, joint * 4);
     mul(this.d, 0, this.d, 0, this.aimed, joint * 4);

@@ -19,7 +19,7 @@ export class GazeLayer {
   private readonly look = new Float64Array(3);
   private readonly want: Float64Array;
 
-  constructor(private readonly rig: Rig) {
+  constructor(rig: Rig) {
     this.eyes = [];
     rig.effectorJoints.forEach((j, e) => {
       if (!/Eye$/.test(rig.joints[j])) return;
@@ -77,7 +77,8 @@ export class GazeLayer {
         w[k + 2] = y * h;
         w[k + 3] = z * h;
       }
-      blendPoses(this.rig.neutral, this.want, weight, pose, eye.only);
+      // From the eye's own rotation in `pose` (the stance's), in place.
+      blendPoses(pose, this.want, weight, pose, eye.only);
     }
   }
 }

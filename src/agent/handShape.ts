@@ -1,13 +1,13 @@
 /**
- * The hand shape (DESIGN.md section 2): fingers are not in the action, so the runtime blends
- * them from neutral towards the behaviour's mean finger pose (taken from the training clips at
- * export, `handShapes` in agent.json), weighted by the gesture's progress: up over the first
- * quarter, down over the last.
+ * The hand shape (docs/contract.md, "agent.json"): fingers are not in the action, so the runtime
+ * blends them from the stance's towards the behaviour's mean finger pose (taken from the training
+ * clips at export, `handShapes` in agent.json), weighted by the gesture's progress: up over the
+ * first quarter, down over the last.
  */
 import type { Arm } from '../rig/objective.ts';
 import { blendPoses } from '../rig/pose.ts';
 import type { Rig } from '../rig/rig.ts';
-import { ManifestError } from './manifest.ts';
+import { ManifestError } from './manifestError.ts';
 
 export interface HandShapesFile {
   joints: Record<Arm, string[]>;
@@ -66,14 +66,16 @@ export function handShapeWeight(p: number): number {
   return smoothstep(p / 0.25) * smoothstep((1 - p) / 0.25);
 }
 
-/** Sets the gesturing hand's fingers in `pose` (in place) for progress p. */
+/**
+ * Turns the gesturing hand's fingers in `pose` (in place) from the rotations they hold (the
+ * stance's) towards the shape, by its weight at progress p.
+ */
 export function applyHandShape(
   shapes: HandShapes,
-  rig: Rig,
   kind: 'point' | 'wave',
   arm: Arm,
   p: number,
   pose: Float64Array,
 ): void {
-  blendPoses(rig.neutral, shapes.poses[kind][arm], handShapeWeight(p), pose, shapes.joints[arm]);
+  blendPoses(pose, shapes.poses[kind][arm], handShapeWeight(p), pose, shapes.joints[arm]);
 }

@@ -1,8 +1,19 @@
 /**
- * agent.json, the manifest beside the three ONNX files (DESIGN.md section 4): checked against
- * the rig this library runs on and against the models' own input and output names and shapes.
+ * agent.json, the manifest beside the ONNX files (docs/contract.md section 5): checked against
+ * the rig this library runs on, against the cue definitions it computes, and against the models'
+ * own input and output names and shapes.
  */
+import { createCodec, type ActionCodec } from '../rig/codec.ts';
+import { CUE_SIZE, MAX_NEARNESS, NEAR_M, TEMPO_FRAMES } from '../rig/cues.ts';
 import type { Rig } from '../rig/rig.ts';
+import type { RowPart } from './batchRows.ts';
+import type { HandShapesFile } from './handShape.ts';
+import { ManifestError } from './manifestError.ts';
+import { styleProblem, type GestureType, type StyleEntry } from './styles.ts';
+
+export { ManifestError } from './manifestError.ts';
+
+export const FORMAT_VERSION = 2;
 
 export interface TensorSpec {
   name: string;
@@ -17,9 +28,6 @@ export interface ModelEntry {
   outputs: TensorSpec[];
 }
 
-import type { HandShapesFile } from './handShape.ts';
-import type { RowPart } from './batchRows.ts';
-
 /** The fused step model: one packed `state` row in, one `next` row out, per agent. */
 export interface StepEntry extends ModelEntry {
   layout: { state: RowPart[]; next: RowPart[] };
@@ -28,9 +36,16 @@ export interface StepEntry extends ModelEntry {
 export type ModelName = 'portrayal' | 'behaviour' | 'animation';
 export const MODEL_NAMES: ModelName[] = ['portrayal', 'behaviour', 'animation'];
 
+export type ConditionPartName = 'style' | 'start' | 'cues';
+
+export interface ManifestStyle extends StyleEntry {
+  vector: number[];
+  clips?: unknown[];
+}
+
 export interface AgentManifest {
   format: 'rlanimate-agent';
-  formatVersion: number;
+  formatVersion: typeof FORMAT_VERSION;
   rigSha256: string;
   fps: number;
   variant: string;
@@ -43,91 +58,192 @@ export interface AgentManifest {
     h: number;
     g: number;
     z: number;
+    condition: number;
+    style: number;
+  };
+  /** c = [style, start, cues] in the order of `layout`, and the constants of the cues. */
+  condition: {
+    layout: { name: ConditionPartName; size: number }[];
+    cues: { nearM: number; maxNearness: number; tempoFrames: number };
   };
   codec: { joints: string[]; neutral: number[][]; ranges: number[][] };
+  /** The default start pose, local rotations [J][4]: a real idle stance. */
+  restPose: number[][];
+  styles: ManifestStyle[];
+  defaultStyles: Partial<Record<GestureType, string>>;
   /** The three models, and optionally `step`: all three fused into one graph (one call a frame). */
   models: Record<ModelName, ModelEntry> & { step?: StepEntry };
   training: { meanFrames?: { point?: number; wave?: number }; [key: string]: unknown };
   evaluation: Record<string, unknown>;
-  /** Mean finger poses per behaviour and arm (optional: older manifests have none). */
+  /** Mean finger poses per behaviour and arm (optional). */
   handShapes?: HandShapesFile;
 }
 
-export class ManifestError extends Error {
-  override name = 'ManifestError';
-}
-
 const EXPECTED: Record<ModelName, { inputs: string[]; outputs: string[] }> = {
-  portrayal: { inputs: ['objective'], outputs: ['description'] },
+  portrayal: { inputs: ['objective', 'condition'], outputs: ['description'] },
   behaviour: {
-    inputs: ['objective', 'description', 'action_prev', 'h_prev', 'g_prev', 'z_prev', 'noise'],
+    inputs: [
+      'objective',
+      'condition',
+      'description',
+      'action_prev',
+      'h_prev',
+      'g_prev',
+      'z_prev',
+      'noise',
+    ],
     outputs: ['h', 'g', 'z'],
   },
-  animation: { inputs: ['h', 'g', 'z'], outputs: ['alpha', 'beta'] },
+  animation: { inputs: ['h', 'g', 'z', 'start'], outputs: ['alpha', 'beta'] },
 };
+
+function fail(message: string): never {
+  throw new ManifestError(`agent.json: ${message}`);
+}
 
 /** Validates a parsed agent.json for this rig; throws ManifestError naming the problem. */
 export function checkManifest(value: unknown, rig: Rig): AgentManifest {
   const m = value as Partial<AgentManifest>;
   if (!m || typeof m !== 'object' || m.format !== 'rlanimate-agent')
-    throw new ManifestError('agent.json: not an rlanimate agent manifest');
-  if (m.formatVersion !== 1)
-    throw new ManifestError(
-      `agent.json: format version ${m.formatVersion} is not supported (expected 1)`,
+    fail('not an rlanimate agent manifest');
+  if ((m.formatVersion as number) === 1)
+    fail(
+      'format version 1 predates the condition input (style, start pose and cues) of format 2; re-export the agent with python -m rlanimate.export',
     );
+  if (m.formatVersion !== FORMAT_VERSION)
+    fail(`format version ${m.formatVersion} is not supported (expected ${FORMAT_VERSION})`);
   if (m.rigSha256 !== rig.sha256)
-    throw new ManifestError(
-      `agent.json: trained for rig ${String(m.rigSha256).slice(0, 12)}, but this library's rig is ${rig.sha256.slice(0, 12)}`,
+    fail(
+      `trained for rig ${String(m.rigSha256).slice(0, 12)}, but this library's rig is ${rig.sha256.slice(0, 12)}`,
     );
   const s = m.sizes;
   if (!s || s.objective !== 6 || s.description !== 42 || s.action !== 45)
-    throw new ManifestError('agent.json: sizes must be objective 6, description 42, action 45');
+    fail('sizes must be objective 6, description 42, action 45');
   for (const k of ['h', 'g', 'z'] as const)
-    if (!Number.isInteger(s[k]) || s[k] < 1)
-      throw new ManifestError(`agent.json: size ${k} must be a positive integer`);
+    if (!Number.isInteger(s![k]) || s![k] < 1) fail(`size ${k} must be a positive integer`);
+  for (const k of ['condition', 'style'] as const)
+    if (!Number.isInteger(s![k]) || s![k] < 0) fail(`size ${k} must be an integer >= 0`);
   if (m.posteriorInput !== 'portrayal' && m.posteriorInput !== 'previous-real-description')
-    throw new ManifestError(
-      `agent.json: unknown posteriorInput ${JSON.stringify(m.posteriorInput)}`,
-    );
+    fail(`unknown posteriorInput ${JSON.stringify(m.posteriorInput)}`);
   const c = m.codec;
   if (!c || c.joints?.length !== 15 || c.neutral?.length !== 15 || c.ranges?.length !== 45)
-    throw new ManifestError(
-      'agent.json: the codec must list 15 joints, 15 neutral rotations and 45 ranges',
-    );
-  c.joints.forEach((name) => {
-    if (!rig.joints.includes(name))
-      throw new ManifestError(`agent.json: codec joint '${name}' is not in the rig`);
+    fail('the codec must list 15 joints, 15 neutral rotations and 45 ranges');
+  c!.joints.forEach((name) => {
+    if (!rig.joints.includes(name)) fail(`codec joint '${name}' is not in the rig`);
   });
-  for (const name of MODEL_NAMES) {
-    const e = m.models?.[name];
-    if (!e || typeof e.file !== 'string')
-      throw new ManifestError(`agent.json: no entry for ${name}.onnx`);
-    const want = EXPECTED[name];
-    const names = (xs: TensorSpec[] | undefined) => (xs ?? []).map((x) => x.name).join(',');
-    if (names(e.inputs) !== want.inputs.join(','))
-      throw new ManifestError(
-        `agent.json: ${name} inputs are [${names(e.inputs)}], expected [${want.inputs.join(',')}]`,
-      );
-    if (names(e.outputs) !== want.outputs.join(','))
-      throw new ManifestError(
-        `agent.json: ${name} outputs are [${names(e.outputs)}], expected [${want.outputs.join(',')}]`,
-      );
-  }
+  checkCondition(m as AgentManifest);
+  checkRestPose(m.restPose, rig);
+  checkStyles(m as AgentManifest);
+  checkModelNames(m as AgentManifest);
   const declared = tensorSizes(m as AgentManifest);
   for (const [key, size] of [
-    ['behaviour.h_prev', s.h],
-    ['behaviour.g_prev', s.g],
-    ['behaviour.z_prev', s.z],
+    ['behaviour.h_prev', s!.h],
+    ['behaviour.g_prev', s!.g],
+    ['behaviour.z_prev', s!.z],
     ['behaviour.action_prev', 45],
+    ['behaviour.condition', s!.condition],
+    ['portrayal.condition', s!.condition],
     ['portrayal.description', 42],
+    ['animation.start', 45],
   ] as const) {
-    if (declared[key] !== size)
-      throw new ManifestError(
-        `agent.json: ${key} has ${declared[key]} features but sizes say ${size}`,
-      );
+    if (declared[key] !== size) fail(`${key} has ${declared[key]} features but sizes say ${size}`);
   }
   if (m.models?.step) checkStep(m.models.step, m as AgentManifest);
   return m as AgentManifest;
+}
+
+function checkCondition(m: AgentManifest): void {
+  const layout = m.condition?.layout;
+  if (!Array.isArray(layout)) fail('condition.layout is missing');
+  const want: Record<ConditionPartName, number> = {
+    style: m.sizes.style,
+    start: 45,
+    cues: CUE_SIZE,
+  };
+  const names = layout.map((p) => p?.name);
+  if ([...names].sort().join(',') !== 'cues,start,style')
+    fail(`condition.layout holds [${names}], expected style, start and cues once each`);
+  for (const p of layout)
+    if (p.size !== want[p.name])
+      fail(`condition.layout gives ${p.name} ${p.size} numbers, expected ${want[p.name]}`);
+  const width = layout.reduce((w, p) => w + p.size, 0);
+  if (width !== m.sizes.condition)
+    fail(`condition.layout adds up to ${width}, but sizes.condition is ${m.sizes.condition}`);
+  // The runtime computes the cues itself: an agent trained on other constants would read them wrongly.
+  const cues = m.condition.cues ?? ({} as AgentManifest['condition']['cues']);
+  for (const [key, mine] of [
+    ['nearM', NEAR_M],
+    ['maxNearness', MAX_NEARNESS],
+    ['tempoFrames', TEMPO_FRAMES],
+  ] as const)
+    if (cues[key] !== mine)
+      fail(
+        `condition.cues.${key} is ${cues[key]}, but this library computes the cues with ${mine}`,
+      );
+}
+
+function checkRestPose(pose: unknown, rig: Rig): void {
+  const joints = rig.joints.length;
+  if (!Array.isArray(pose) || pose.length !== joints)
+    fail(`restPose must hold ${joints} rotations, one per rig joint`);
+  (pose as unknown[]).forEach((q, j) => {
+    const ok =
+      Array.isArray(q) && q.length === 4 && q.every((v) => typeof v === 'number' && isFinite(v));
+    const norm = ok ? Math.hypot(...(q as number[])) : NaN;
+    if (!(Math.abs(norm - 1) < 1e-4))
+      fail(`restPose[${j}] (${rig.joints[j]}) is not a unit rotation [w, x, y, z]`);
+  });
+}
+
+function checkStyles(m: AgentManifest): void {
+  if (!Array.isArray(m.styles)) fail('styles is missing');
+  const types = new Map<string, GestureType>();
+  m.styles.forEach((style, k) => {
+    const problem = styleProblem(style, m.sizes.style);
+    if (problem) fail(`styles[${k}] ${problem}`);
+    if (types.has(style.name)) fail(`styles[${k}]: the name '${style.name}' is used twice`);
+    types.set(style.name, style.type);
+  });
+  const defaults = m.defaultStyles;
+  if (!defaults || typeof defaults !== 'object') fail('defaultStyles is missing');
+  for (const type of ['point', 'wave'] as const) {
+    const name = defaults[type];
+    if (name === undefined) {
+      if ([...types.values()].includes(type)) fail(`defaultStyles.${type} is missing`);
+      continue;
+    }
+    if (!types.has(name)) fail(`defaultStyles.${type} names '${name}', which is not in styles`);
+    if (types.get(name) !== type)
+      fail(`defaultStyles.${type} names '${name}', a ${types.get(name)} style`);
+  }
+}
+
+function checkModelNames(m: AgentManifest): void {
+  const names = (xs: TensorSpec[] | undefined) => (xs ?? []).map((x) => x.name).join(',');
+  for (const name of MODEL_NAMES) {
+    const e = m.models?.[name];
+    if (!e || typeof e.file !== 'string') fail(`no entry for ${name}.onnx`);
+    const want = EXPECTED[name];
+    if (names(e.inputs) !== want.inputs.join(','))
+      fail(`${name} inputs are [${names(e.inputs)}], expected [${want.inputs.join(',')}]`);
+    if (names(e.outputs) !== want.outputs.join(','))
+      fail(`${name} outputs are [${names(e.outputs)}], expected [${want.outputs.join(',')}]`);
+  }
+}
+
+/** The action codec the agent was trained with. */
+export function manifestCodec(m: AgentManifest, rig: Rig): ActionCodec {
+  return createCodec(
+    Int32Array.from(m.codec.joints, (j) => rig.index(j)),
+    m.codec.neutral.flat(),
+    m.codec.ranges.flat(),
+  );
+}
+
+/** A gesture's length when none is given: the training clips' mean per behaviour. */
+export function defaultFrames(m: AgentManifest): { point: number; wave: number } {
+  const mean = m.training.meanFrames ?? {};
+  return { point: Math.round(mean.point ?? 75), wave: Math.round(mean.wave ?? 100) };
 }
 
 /** The feature size the manifest gives each tensor name. */
@@ -144,9 +260,10 @@ export function tensorSizes(m: AgentManifest): Record<string, number> {
 
 /** The parts a step's `state` and `next` rows must hold, and each one's size. */
 export function stepParts(m: AgentManifest): { state: RowPart[]; next: RowPart[] } {
-  const { h, g, z } = m.sizes;
+  const { h, g, z, condition } = m.sizes;
   const size: Record<string, number> = {
     objective: 6,
+    condition,
     description: 42,
     action_prev: 45,
     h_prev: h,
@@ -180,8 +297,8 @@ function checkStep(step: StepEntry, m: AgentManifest): void {
     !Array.isArray(step.layout?.state) ||
     !Array.isArray(step.layout?.next)
   )
-    throw new ManifestError(
-      `agent.json: the fused step model must map one packed row, state, to one, next, with their layout (found [${names(step.inputs)}] to [${names(step.outputs)}])`,
+    fail(
+      `the fused step model must map one packed row, state, to one, next, with their layout (found [${names(step.inputs)}] to [${names(step.outputs)}])`,
     );
   const want = stepParts(m);
   for (const row of ['state', 'next'] as const) {
@@ -189,19 +306,17 @@ function checkStep(step: StepEntry, m: AgentManifest): void {
     const expected = new Map(want[row].map((p) => [p.name, p.size]));
     const sorted = (xs: string[]) => [...xs].sort().join(',');
     if (sorted(given.map((p) => p.name)) !== sorted([...expected.keys()]))
-      throw new ManifestError(
-        `agent.json: the step's ${row} row holds [${names(given)}], expected [${[...expected.keys()]}] in any order`,
+      fail(
+        `the step's ${row} row holds [${names(given)}], expected [${[...expected.keys()]}] in any order`,
       );
     for (const p of given)
       if (p.size !== expected.get(p.name))
-        throw new ManifestError(
-          `agent.json: the step's ${row} row gives ${p.name} ${p.size} numbers, expected ${expected.get(p.name)}`,
+        fail(
+          `the step's ${row} row gives ${p.name} ${p.size} numbers, expected ${expected.get(p.name)}`,
         );
     const width = given.reduce((w, p) => w + p.size, 0);
     const tensor = row === 'state' ? step.inputs[0] : step.outputs[0];
     if (Number(tensor.shape[1]) !== width)
-      throw new ManifestError(
-        `agent.json: the step's ${row} is [B, ${tensor.shape[1]}], but its layout adds up to ${width}`,
-      );
+      fail(`the step's ${row} is [B, ${tensor.shape[1]}], but its layout adds up to ${width}`);
   }
 }

@@ -1,7 +1,7 @@
 /** Reading a model folder from the file system, for Node (the CLI, tests, benchmarks). */
 import { readFile } from 'node:fs/promises';
 import { join } from 'node:path';
-import { ManifestError } from './manifest.ts';
+import { ManifestError } from './manifestError.ts';
 import type { ModelReader } from './sessions.ts';
 
 export function directoryReader(dir: string): ModelReader {

@@ -12,8 +12,9 @@ export class Sampler {
     return this.rng.normal();
   }
 
-  /** Gamma(shape, 1) by Marsaglia and Tsang; shape >= 1 here (alpha, beta = softplus + 1). */
+  /** Gamma(shape, 1) by Marsaglia and Tsang; below shape 1 by their boost, Gamma(shape + 1) U^(1 / shape). */
   gamma(shape: number): number {
+    if (shape < 1) return this.gamma(shape + 1) * Math.pow(this.rng.next(), 1 / shape);
     const d = shape - 1 / 3;
     const c = 1 / Math.sqrt(9 * d);
     for (;;) {

@@ -31,6 +31,8 @@ export interface AgentModels {
   sessions: Record<ModelName, ort.InferenceSession>;
   /** The fused step model, where the manifest has one. */
   step: ort.InferenceSession | null;
+  /** The batch size the sessions are fixed to, or null where any batch runs. */
+  batch: number | null;
 }
 
 async function sha256Hex(bytes: Uint8Array): Promise<string> {
@@ -55,6 +57,8 @@ export async function loadModels(
   rig: Rig,
   batch?: number,
 ): Promise<AgentModels> {
+  if (batch !== undefined && (!Number.isInteger(batch) || batch < 1))
+    throw new Error(`the models' batch size must be a positive integer, not ${batch}`);
   configureOrt();
   let parsed: unknown;
   const text = new TextDecoder().decode(await read('agent.json'));
@@ -110,5 +114,5 @@ export async function loadModels(
     sessions[name] = session;
   }
   const { step = null, ...three } = sessions;
-  return { manifest, sessions: three, step };
+  return { manifest, sessions: three, step, batch: batch ?? null };
 }

@@ -70,7 +70,7 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
       );
     restart();
     return {
-      fusedModel: pool.models.step !== null && fused,
+      fusedModel: pool.fused,
       // A long warm-up: the first few hundred calls of a process still JIT-compile and settle.
       timing: await timeAsync(runs, 400, async () => {
         restart();
@@ -109,11 +109,14 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
   });
 
   const pool = await AgentPool.load(read, rig, { size: 1 });
+  // A display frame at the models' rate: the clock owes one step, and the binding shows the
+  // agent's displayPose (what an app's render loop does).
+  const frame = 1 / rig.fps;
   const learnedFrame = await timeAsync(runs, 30, async () => {
     const a = pool.agents[0];
     if (!a.busy) a.wave({ arm: 'right', exaggeration: 0.6, frames: 3000 });
-    await pool.step();
-    binding.update(a.pose);
+    await pool.update(frame);
+    binding.update(a.displayPose);
     character.updateMatrixWorld(true);
   });
 
@@ -132,9 +135,9 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
   const crowdLearned = await timeAsync(runs, 30, async () => {
     for (const a of crowdPool.agents)
       if (!a.busy) a.wave({ arm: 'right', exaggeration: 0.6, frames: 3000 });
-    await crowdPool.step();
+    await crowdPool.update(frame);
     crowd.forEach((c, i) => {
-      c.binding.update(crowdPool.agents[i].pose);
+      c.binding.update(crowdPool.agents[i].displayPose);
       c.character.updateMatrixWorld(true);
     });
   });
@@ -186,10 +189,10 @@ export function formatBench(r: BenchResult): string {
       ? [`agent step,  1 agent, three model files (no fused step): ${ms(r.agentStepThreeFiles)}`]
       : []),
     `binding update (mannequin): ${ms(r.binding)}`,
-    `learned frame (1 agent step + binding): ${ms(r.learnedFrame)}`,
+    `learned frame (1 agent update of one step + binding): ${ms(r.learnedFrame)}`,
     `AnimationMixer frame (canned clip, same character): ${ms(r.mixerFrame)}`,
     `learned / mixer: ${r.ratioLearnedToMixer.toFixed(1)}x`,
-    `crowd of ${r.crowd.characters}, learned frame (one pool step + ${r.crowd.characters} bindings): ${ms(r.crowd.learnedFrame)}`,
+    `crowd of ${r.crowd.characters}, learned frame (one pool update of one step + ${r.crowd.characters} bindings): ${ms(r.crowd.learnedFrame)}`,
     `crowd of ${r.crowd.characters}, AnimationMixer frame (${r.crowd.characters} mixers): ${ms(r.crowd.mixerFrame)}`,
     `crowd of ${r.crowd.characters}, learned / mixer: ${r.crowd.ratioLearnedToMixer.toFixed(1)}x`,
   ].join('\n');

@@ -2,7 +2,7 @@ import { spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { parseArgs } from 'node:util';
 import { proceduralDataset, summarize, type Dataset } from '../data/dataset.ts';
-import { importedDataset } from '../data/importedDataset.ts';
+import { importedDataset } from '../import/importedDataset.ts';
 import { writeDataset } from '../data/writeDataset.ts';
 import { typeFromFolder } from '../import/importFile.ts';
 import { importBatch, type Rejection, type SourceFile } from '../import/importBatch.ts';
@@ -11,12 +11,15 @@ import { canonicalRig, shoulderRestPosition } from '../rig/index.ts';
 import { UsageError } from './errors.ts';
 
 export const datasetUsage =
-  'rlanimate dataset --source procedural|DIR --out data/NAME [--seed N] [--force] [--no-contact-sheet]';
+  'rlanimate dataset --source procedural|DIR --out data/NAME [--seed N] [--force] [--keep-flagged] [--no-contact-sheet]';
 
 const PYTHON = process.env.RLANIMATE_PYTHON ?? '.venv/bin/python';
 
-/** Imports DIR's point/ and wave/ folders (any depth); other files are listed as skipped. */
-async function fromFolder(dir: string, seed: number) {
+/**
+ * Imports DIR's point/ and wave/ folders (any depth); other files are listed as skipped, flagged
+ * clips are left out unless `keepFlagged`.
+ */
+async function fromFolder(dir: string, seed: number, keepFlagged: boolean) {
   if (!existsSync(dir))
     throw new UsageError(`--source ${dir}: no such folder (or use 'procedural')`);
   const sources: SourceFile[] = [];
@@ -33,7 +36,7 @@ async function fromFolder(dir: string, seed: number) {
   const rig = canonicalRig;
   const batch = await importBatch(rig, sources);
   try {
-    const { data, report } = importedDataset(rig, batch, seed);
+    const { data, report } = importedDataset(rig, batch, seed, { keepFlagged });
     return {
       data,
       extra: {
@@ -60,6 +63,7 @@ export async function datasetCommand(argv: string[]): Promise<string> {
       out: { type: 'string' },
       seed: { type: 'string', default: '1' },
       force: { type: 'boolean', default: false },
+      'keep-flagged': { type: 'boolean', default: false },
       'no-contact-sheet': { type: 'boolean', default: false },
     },
     strict: true,
@@ -71,8 +75,11 @@ export async function datasetCommand(argv: string[]): Promise<string> {
   const rig = canonicalRig;
   let data: Dataset;
   let extra = {};
-  if (values.source === 'procedural') data = proceduralDataset(rig, seed);
-  else ({ data, extra } = await fromFolder(values.source, seed));
+  if (values.source === 'procedural') {
+    if (values['keep-flagged'])
+      throw new UsageError('--keep-flagged applies to imported clips, not --source procedural');
+    data = proceduralDataset(rig, seed);
+  } else ({ data, extra } = await fromFolder(values.source, seed, values['keep-flagged']));
   const summary = { ...summarize(rig, data, (arm) => shoulderRestPosition(rig, arm)), ...extra };
   try {
     writeDataset(

@@ -1,35 +1,26 @@
-import { existsSync, readdirSync, statSync } from 'node:fs';
-import { join } from 'node:path';
+/**
+ * `rlanimate eval`: where an agent stands on clips (docs/contract.md section 7). Bad input (a
+ * missing or malformed clip or dataset, an unknown split, a model folder it cannot use) is a
+ * UsageError: one line naming it, exit code 2.
+ */
 import { parseArgs } from 'node:util';
-import { AgentPool } from '../agent/pool.ts';
 import { directoryReader } from '../agent/nodeReader.ts';
-import { clipPoses, type Clip } from '../data/clip.ts';
-import { evaluateClips, meansByType } from '../eval/evaluateClips.ts';
+import { loadModels, type AgentModels } from '../agent/sessions.ts';
+import { modelPortrayer } from '../eval/agentPortrayer.ts';
+import { evaluate } from '../eval/evaluation.ts';
+import { summarize } from '../eval/summary.ts';
 import { canonicalRig } from '../rig/index.ts';
 import { UsageError } from './errors.ts';
-import { readJsonFile } from './readJson.ts';
+import { readEvalClips, SPLITS, type Split } from './evalClips.ts';
+import { evalTables } from './evalTables.ts';
 
 export const evalUsage =
-  'rlanimate eval --models DIR --clips DIR|FILES... [--split test|seen|train|all] [--json]';
+  'rlanimate eval --models DIR --clips DATASET|DIR|FILE... [--split test|seen|train|all] [--baselines] [--json]';
 
-/** The clip files named: a dataset folder gives its split, another folder its *.json files. */
-function clipFiles(paths: string[], split: string): string[] {
-  return paths.flatMap((p) => {
-    if (!existsSync(p)) throw new UsageError(`--clips: ${p} does not exist`);
-    if (!statSync(p).isDirectory()) return [p];
-    const index = join(p, 'index.json');
-    if (existsSync(index)) {
-      const data = readJsonFile(index, 'dataset index') as Record<string, string[]>;
-      const names = split === 'all' ? [...data.train, ...data.test] : data[split];
-      if (!Array.isArray(names)) throw new UsageError(`${index} has no '${split}' split`);
-      return names.map((n) => join(p, n));
-    }
-    const dir = existsSync(join(p, 'clips')) ? join(p, 'clips') : p;
-    return readdirSync(dir)
-      .filter((f) => f.endsWith('.json'))
-      .sort()
-      .map((f) => join(dir, f));
-  });
+/** The command line as a user would type it, each argument quoted for a POSIX shell where it needs it. */
+function commandLine(argv: readonly string[]): string {
+  const quote = (a: string) => (/^[\w@%+=:,./-]+$/.test(a) ? a : `'${a.replace(/'/g, `'\\''`)}'`);
+  return ['npx', 'rlanimate', 'eval', ...argv.map(quote)].join(' ');
 }
 
 export async function evalCommand(argv: string[]): Promise<string> {
@@ -39,6 +30,7 @@ export async function evalCommand(argv: string[]): Promise<string> {
       models: { type: 'string' },
       clips: { type: 'string', multiple: true },
       split: { type: 'string', default: 'test' },
+      baselines: { type: 'boolean', default: false },
       json: { type: 'boolean', default: false },
     },
     allowPositionals: true,
@@ -46,43 +38,39 @@ export async function evalCommand(argv: string[]): Promise<string> {
   });
   const paths = [...(values.clips ?? []), ...positionals];
   if (!values.models || paths.length === 0) throw new UsageError(`usage: ${evalUsage}`);
-  if (!['test', 'seen', 'train', 'all'].includes(values.split))
+  const split = values.split as Split;
+  if (!SPLITS.includes(split))
     throw new UsageError(`--split must be test, seen, train or all, not '${values.split}'`);
   const rig = canonicalRig;
-  const clips: Clip[] = [];
-  const skipped: { file: string; reason: string }[] = [];
-  for (const file of clipFiles(paths, values.split)) {
-    try {
-      const clip = readJsonFile(file, 'clip') as Clip;
-      clipPoses(rig, clip, file);
-      if (clip.rotations.length < 11)
-        throw new Error(
-          `${file}: ${clip.rotations.length} frames is too short to score (11 needed)`,
-        );
-      clips.push(clip);
-    } catch (e) {
-      skipped.push({ file, reason: (e as Error).message });
-    }
-  }
-  let pool: AgentPool;
+  const { clips, training } = readEvalClips(rig, paths, split);
+  if (clips.length === 0) throw new UsageError(`--clips: no clips in the ${split} split`);
+  if (values.baselines && training.length === 0)
+    throw new UsageError(
+      '--baselines needs the training clips: give --clips a dataset folder (one with index.json)',
+    );
+  let models: AgentModels;
   try {
-    pool = await AgentPool.load(directoryReader(values.models), rig, {
-      size: Math.max(1, clips.length),
-    });
+    models = await loadModels(directoryReader(values.models), rig);
   } catch (e) {
-    throw new UsageError((e as Error).message);
+    throw new UsageError(`--models ${values.models}: ${(e as Error).message}`);
   }
-  const results = clips.length ? await evaluateClips(pool, rig, clips) : [];
-  const report = { models: values.models, clips: results, means: meansByType(results), skipped };
-  if (values.json) return JSON.stringify(report);
-  const rows = results.map(
-    (r) =>
-      `${r.name.padEnd(28)} ${r.type.padEnd(5)} ${r.arm.padEnd(5)} score ${r.score.toFixed(2).padStart(7)}  smoothness ${r.smoothness.toFixed(2).padStart(6)}  jerk ${r.jerk.toFixed(1).padStart(6)}${r.pointingErrorDeg === undefined ? '' : `  pointing ${r.pointingErrorDeg.toFixed(1)} deg`}`,
-  );
-  const means = Object.entries(report.means).map(
-    ([k, m]) =>
-      `mean ${k.padEnd(5)} (${m.clips}) score ${m.score.toFixed(2)}  smoothness ${m.smoothness.toFixed(2)}  jerk ${m.jerk.toFixed(1)}${m.pointingErrorDegMedian === undefined ? '' : `  median pointing ${m.pointingErrorDegMedian.toFixed(1)} deg`}`,
-  );
-  const skips = skipped.map((s) => `skipped ${s.file}: ${s.reason}`);
-  return [...rows, ...means, ...skips].join('\n');
+  const result = await evaluate({
+    rig,
+    clips,
+    training,
+    agent: modelPortrayer(models, rig),
+    baselines: values.baselines,
+  });
+  const means = summarize(result.perClip, result.portrayals);
+  if (values.json)
+    return JSON.stringify({
+      split,
+      command: commandLine(argv),
+      models: values.models,
+      clips: paths,
+      portrayals: result.portrayals,
+      means,
+      perClip: result.perClip,
+    });
+  return evalTables(means, result.perClip, result.portrayals);
 }

@@ -1,19 +1,26 @@
 import { renameSync, writeFileSync } from 'node:fs';
 import { parseArgs } from 'node:util';
-import { AgentPool } from '../agent/pool.ts';
+import { portrayBatch } from '../agent/batchPortrayer.ts';
+import { pointGesture } from '../agent/gestureAgent.ts';
+import { defaultFrames } from '../agent/manifest.ts';
 import { directoryReader } from '../agent/nodeReader.ts';
+import { loadModels, type AgentModels } from '../agent/sessions.ts';
+import { StyleTable } from '../agent/styles.ts';
 import { makeClip } from '../data/clip.ts';
 import { toBvh } from '../export/bvh.ts';
 import { gestureToGlb } from '../export/gltf.ts';
 import { canonicalRig } from '../rig/index.ts';
-import type { Arm } from '../rig/objective.ts';
+import { gestureHead, type Arm, type Gesture } from '../rig/objective.ts';
 import { UsageError } from './errors.ts';
 import { parseVector3 } from './readJson.ts';
 
 export const generateUsage =
-  'rlanimate generate --type point|wave [--target=x,y,z] [--arm left|right] [--exaggeration e] [--frames n] [--models DIR] --out FILE.json|FILE.glb|FILE.bvh';
+  'rlanimate generate --type point|wave [--target=x,y,z] [--arm left|right] [--exaggeration e] [--frames n] [--style NAME] [--models DIR] --out FILE.json|FILE.glb|FILE.bvh';
 
-/** Portrays one gesture with the agent and writes it as a clip (JSON) or as BVH. */
+/**
+ * Portrays one gesture with the agent, from its rest pose and in the named style (the type's
+ * default without --style), and writes it as a clip (JSON), as glTF binary or as BVH.
+ */
 export async function generateCommand(argv: string[]): Promise<string> {
   const { values } = parseArgs({
     args: argv,
@@ -23,6 +30,7 @@ export async function generateCommand(argv: string[]): Promise<string> {
       arm: { type: 'string' },
       exaggeration: { type: 'string', default: '0.5' },
       frames: { type: 'string' },
+      style: { type: 'string' },
       models: { type: 'string', default: 'public/models' },
       out: { type: 'string' },
     },
@@ -36,39 +44,46 @@ export async function generateCommand(argv: string[]): Promise<string> {
   const format = extension as 'json' | 'bvh' | 'glb';
   if (values.arm !== undefined && values.arm !== 'left' && values.arm !== 'right')
     throw new UsageError(`--arm must be left or right, not '${values.arm}'`);
-  const frames = values.frames === undefined ? undefined : Number(values.frames);
   const rig = canonicalRig;
-  let pool: AgentPool;
+  let models: AgentModels;
   try {
-    pool = await AgentPool.load(directoryReader(values.models), rig);
+    models = await loadModels(directoryReader(values.models), rig);
   } catch (e) {
     throw new UsageError((e as Error).message);
   }
-  const agent = pool.agents[0];
+  const m = models.manifest;
+  const type = values.type;
+  const frames = values.frames === undefined ? defaultFrames(m)[type] : Number(values.frames);
+  const styleName = values.style ?? m.defaultStyles[type];
+  let gesture: Gesture, style: Float32Array;
   try {
-    if (values.type === 'point') {
+    if (type === 'point') {
       if (!values.target)
         throw new UsageError('--type point needs --target=x,y,z (root frame, metres)');
-      agent.point({
-        target: parseVector3(values.target, '--target'),
-        arm: values.arm as Arm | undefined,
-        frames,
-      });
+      gesture = pointGesture(
+        rig,
+        parseVector3(values.target, '--target'),
+        values.arm as Arm | undefined,
+      );
     } else {
-      agent.wave({
+      gesture = {
+        type: 'wave',
         arm: (values.arm ?? 'right') as Arm,
         exaggeration: Number(values.exaggeration),
-        frames,
-      });
+      };
     }
+    gestureHead(rig, gesture); // the gesture's own checks, named as such
+    style = new StyleTable(m.sizes.style, m.styles, m.defaultStyles).vector(type, styleName);
+    if (!Number.isInteger(frames) || frames < 2 || frames > 3000)
+      throw new UsageError(`--frames must be an integer from 2 to 3000, not ${values.frames}`);
   } catch (e) {
     throw new UsageError((e as Error).message);
   }
-  const gesture = agent.active!.gesture;
-  const poses: Float64Array[] = [];
-  while (agent.busy) {
-    await pool.step();
-    poses.push(Float64Array.from(agent.pose));
+  let poses: Float64Array[];
+  try {
+    [{ poses }] = await portrayBatch(models, rig, [{ gesture, frames, style }]);
+  } catch (e) {
+    throw new UsageError((e as Error).message);
   }
   const label =
     gesture.type === 'point'
@@ -94,10 +109,12 @@ export async function generateCommand(argv: string[]): Promise<string> {
               source: `rlanimate generate (${values.models})`,
               sha256: null,
               importer: 'agent',
+              style: 'agent',
+              styleGroup: 'agent',
             }),
           );
   const tmp = `${values.out}.tmp`;
   writeFileSync(tmp, text);
   renameSync(tmp, values.out);
-  return JSON.stringify({ out: values.out, frames: poses.length, label });
+  return JSON.stringify({ out: values.out, frames: poses.length, label, style: styleName });
 }

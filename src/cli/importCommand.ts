@@ -59,9 +59,18 @@ export async function importCommand(argv: string[]): Promise<CommandResult> {
       label: { ...c.clip.label },
       typeSource: c.typeSource,
       flags: c.flags,
+      style: c.clip.provenance.style,
+      styleGroup: c.clip.provenance.styleGroup,
       skeleton: `${c.info.scheme} '${c.info.prefix}'`,
     })),
     rejected: result.rejected,
+    nearCopies: result.groups
+      .filter((g) => g.members.length > 1)
+      .map((g) => ({
+        styleGroup: g.styleGroup,
+        type: g.type,
+        files: g.members.map((c) => c.clip.provenance.source),
+      })),
   };
   const reportPath = join(values.out, 'import-report.json');
   writeFileSync(`${reportPath}.tmp-${process.pid}`, JSON.stringify(report, null, 1) + '\n');

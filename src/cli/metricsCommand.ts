@@ -1,19 +1,33 @@
 import { parseArgs } from 'node:util';
 import {
   MetricInputError,
+  fingerErrorDeg,
+  maxJointStep,
+  meanJointErrorCm,
   pointingErrorDeg,
   score,
+  scoreWithoutPenalty,
   smoothness,
   toSequence,
+  toTipSequence,
+  torsoPenetration,
+  waveSwings,
   wristJerk,
 } from '../metrics/index.ts';
+import { canonicalRig } from '../rig/rig.ts';
 import { UsageError } from './errors.ts';
 import { parseVector3, readJsonFile } from './readJson.ts';
 
 export const metricsUsage =
-  'rlanimate metrics --gen GEN.json --ref REF.json [--target x,y,z --arm left|right]';
+  'rlanimate metrics --gen GEN.json --ref REF.json [--arm left|right [--target x,y,z [--tips GEN_TIPS.json]]]';
 
-/** Prints {score, smoothness, jerk[, pointingErrorDeg]} for two [frames][10][3] sequences. */
+/**
+ * Prints, for two [frames][10][3] sequences: score, smoothness, jerk, the score without its
+ * penalty, the mean joint error, the largest joint step of gen and the deepest its arms go into
+ * the torso (each with where); with --arm, both sequences' wave swings on that arm; with
+ * --target, gen's pointing error; with --tips too (gen's fingertips, [frames][2][3]), its error on
+ * the visible finger.
+ */
 export function metricsCommand(argv: string[]): string {
   const { values } = parseArgs({
     args: argv,
@@ -22,26 +36,48 @@ export function metricsCommand(argv: string[]): string {
       ref: { type: 'string' },
       target: { type: 'string' },
       arm: { type: 'string' },
+      tips: { type: 'string' },
     },
     strict: true,
   });
   if (!values.gen || !values.ref) throw new UsageError(`usage: ${metricsUsage}`);
-  if ((values.target === undefined) !== (values.arm === undefined)) {
-    throw new UsageError('--target and --arm go together');
-  }
+  const arm = values.arm;
+  if (arm !== undefined && arm !== 'left' && arm !== 'right')
+    throw new UsageError(`--arm must be left or right, not '${arm}'`);
+  if (values.target !== undefined && arm === undefined)
+    throw new UsageError('--target needs --arm left|right');
+  if (values.tips !== undefined && values.target === undefined)
+    throw new UsageError('--tips needs --target and --arm');
   try {
     const gen = toSequence(readJsonFile(values.gen, 'gen'), 'gen');
     const ref = toSequence(readJsonFile(values.ref, 'ref'), 'ref');
-    const result: Record<string, number> = {
+    const target =
+      values.target === undefined ? undefined : parseVector3(values.target, '--target');
+    const tips =
+      values.tips === undefined
+        ? undefined
+        : toTipSequence(readJsonFile(values.tips, 'tips'), 'tips');
+    const step = maxJointStep(gen);
+    const contact = torsoPenetration(gen);
+    const result: Record<string, unknown> = {
       score: score(gen, ref),
       smoothness: smoothness(gen, ref),
       jerk: wristJerk(gen),
+      scoreWithoutPenalty: scoreWithoutPenalty(gen, ref),
+      meanJointErrorCm: meanJointErrorCm(gen, ref),
+      maxJointStepM: step.stepM,
+      maxJointStepAt: {
+        frame: step.frame,
+        joint: canonicalRig.joints[canonicalRig.descriptionJoints[step.joint]],
+      },
+      torsoPenetrationM: contact.depthM,
+      torsoPenetrationAt: { frame: contact.frame, arm: contact.arm, limb: contact.limb },
     };
-    if (values.target !== undefined) {
-      const arm = values.arm;
-      if (arm !== 'left' && arm !== 'right')
-        throw new UsageError(`--arm must be left or right, not '${arm}'`);
-      result.pointingErrorDeg = pointingErrorDeg(gen, parseVector3(values.target, '--target'), arm);
+    if (arm !== undefined)
+      result.waveSwings = { gen: waveSwings(gen, arm), ref: waveSwings(ref, arm) };
+    if (target !== undefined && arm !== undefined) {
+      result.pointingErrorDeg = pointingErrorDeg(gen, target, arm);
+      if (tips !== undefined) result.fingerErrorDeg = fingerErrorDeg(gen, tips, target, arm);
     }
     return JSON.stringify(result);
   } catch (e) {

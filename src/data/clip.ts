@@ -1,7 +1,9 @@
 /**
  * The clip format on the canonical rig: 30 fps, the normalised local rotation of every rig
- * joint per frame, the label (the objective it portrays) and where it came from.
+ * joint per frame, the label (the objective it portrays) and where it came from, with the style
+ * it shows (which source animation) for a style feature trained on it.
  */
+import { createPoseBuffers, fkClosure, fkJoints } from '../rig/fk.ts';
 import type { Arm } from '../rig/objective.ts';
 import { normalize } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
@@ -9,9 +11,29 @@ import type { Rig } from '../rig/rig.ts';
 export const CLIP_FORMAT = 'rlanimate-clip';
 export const CLIP_VERSION = 1;
 
+/**
+ * How an imported wave's exaggeration was measured, so a reader can recompute it
+ * (src/import/waveScale.ts; measure 'wave-swing-height-1'): on the waving arm's raised frames
+ * (wrist at least half its farthest from the first frame), the wrist's RMS swing about its
+ * 15-frame moving average and its median height above the shoulder, both over the arm's length;
+ * each mapped from [lo, hi] to [0, 1] and clamped; the exaggeration is their mean.
+ */
+export interface ExaggerationScale {
+  measure: string;
+  swing: { lo: number; hi: number };
+  height: { lo: number; hi: number };
+}
+
 export type ClipLabel =
   | { type: 'point'; arm: Arm; target: [number, number, number]; frames: number }
-  | { type: 'wave'; arm: Arm; exaggeration: number; frames: number };
+  | {
+      type: 'wave';
+      arm: Arm;
+      exaggeration: number;
+      frames: number;
+      /** The scale of an imported (or re-scaled) wave; procedural waves have none. */
+      exaggerationScale?: ExaggerationScale;
+    };
 
 export interface ClipProvenance {
   /** Source file, or `procedural:SEED:INDEX` for generated clips. */
@@ -20,6 +42,18 @@ export interface ClipProvenance {
   importer: string;
   /** Augmentation applied, if any (mirror, re-aim, re-scale). */
   augmentation?: string;
+  /**
+   * The source animation, readable: an imported file's name without its extension
+   * ('angry-point-aede3a62': Mixamo's animation name, then the file's hash), 'procedural' for the
+   * generator's clips.
+   */
+  style: string;
+  /**
+   * The group of near-copies the source belongs to, named after its first member in sorted
+   * order (its style): shared by every copy and by every mirrored, re-aimed and re-scaled clip
+   * made from one, so a style is learned from a group, not from one file.
+   */
+  styleGroup: string;
 }
 
 export interface Clip {
@@ -89,5 +123,16 @@ export function clipPoses(rig: Rig, clip: unknown, name = 'clip'): Float64Array[
       normalize(pose, j * 4, pose, j * 4);
     });
     return pose;
+  });
+}
+
+/** A clip's index fingertips (HandIndex4) per frame, left then right, in the root frame. */
+export function clipFingertips(rig: Rig, clip: Clip): [number, number, number][][] {
+  const tips = [rig.index('LeftHandIndex4'), rig.index('RightHandIndex4')];
+  const order = fkClosure(rig.parents, tips);
+  const buffers = createPoseBuffers(rig.joints.length);
+  return clipPoses(rig, clip, clip.name).map((pose) => {
+    const p = fkJoints(buffers, pose, rig.offsets, rig.parents, order).positions;
+    return tips.map((j) => [p[j * 3], p[j * 3 + 1], p[j * 3 + 2]] as [number, number, number]);
   });
 }

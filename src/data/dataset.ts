@@ -1,7 +1,8 @@
 /**
- * The paper's protocol (DESIGN.md section 7): 50 pointing and 50 waving training clips over
- * both arms, a held-out test set of 10 (6 pointing, 3 per arm; 4 waving, 2 per arm, with
- * exaggerations outside the training range) and 10 "seen" clips drawn from the training set.
+ * The paper's protocol (docs/contract.md, "Evaluation"): 50 pointing and 50 waving training
+ * clips over both arms, a held-out test set of 10 (6 pointing, 3 per arm; 4 waving, 2 per arm,
+ * with exaggerations outside the training range) and 10 "seen" clips drawn from the training
+ * set.
  */
 import type { Arm } from '../rig/objective.ts';
 import type { Rig } from '../rig/rig.ts';

@@ -1,18 +1,12 @@
 /**
  * Scores an agent on clips: each clip's objective is portrayed by the agent, and the joint
- * positions it reaches are compared with the clip's (the same protocol as training/evaluation.py).
+ * positions it reaches are compared with the clip's (the same protocol as
+ * training/rlanimate/evaluation.py).
  */
 import type { AgentPool } from '../agent/pool.ts';
 import type { Clip } from '../data/clip.ts';
-import { clipPoses } from '../data/clip.ts';
-import {
-  pointingErrorDeg,
-  score,
-  smoothness,
-  wristJerk,
-  type PositionSequence,
-} from '../metrics/index.ts';
-import { describeLocalPose } from '../rig/description.ts';
+import { clipPositions, positionsFromDescriptions } from '../data/clipPositions.ts';
+import { pointingErrorDeg, score, smoothness, wristJerk } from '../metrics/index.ts';
 import type { Rig } from '../rig/rig.ts';
 
 export interface ClipScore {
@@ -23,21 +17,6 @@ export interface ClipScore {
   smoothness: number;
   jerk: number;
   pointingErrorDeg?: number;
-}
-
-/** Positions of the 10 description joints, frame by frame, from descriptions [42] per frame. */
-export function positionsFromDescriptions(descriptions: ArrayLike<number>[]): PositionSequence {
-  const data = new Float64Array(descriptions.length * 30);
-  descriptions.forEach((d, t) => {
-    for (let k = 0; k < 30; k++) data[t * 30 + k] = d[12 + k];
-  });
-  return { frames: descriptions.length, data };
-}
-
-export function clipPositions(rig: Rig, clip: Clip): PositionSequence {
-  return positionsFromDescriptions(
-    clipPoses(rig, clip, clip.name).map((p) => describeLocalPose(rig, p)),
-  );
 }
 
 /** Portrays every clip at once (one pool agent per clip) and scores each. */

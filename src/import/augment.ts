@@ -2,23 +2,28 @@
  * Augmentation of real clips on the canonical rig:
  * - mirroring left and right through the rig's symmetry (rig/pose.ts);
  * - re-aiming a pointing clip at a new target: IK (rig/aim.ts) finds the upper-arm rotation
- *   that aims the hand at the apex, and that rotation is blended in along the clip's own reach
- *   profile (how far the index base has travelled, relative to the apex), so the clip's timing,
- *   hold and style stay and only its direction changes;
+ *   that aims the visible finger (index base to tip, as labels have it) at the apex, and that
+ *   rotation is blended in along the clip's own reach profile (how far the index base has
+ *   travelled, relative to the apex), so the clip's timing, hold and style stay and only its
+ *   direction changes;
  * - re-scaling a wave: the arm's rotations swing about their mean over the raised phase, and
- *   that swing is scaled, blended in by the same kind of profile.
+ *   that swing is scaled, blended in by the same kind of profile; the copy's exaggeration is
+ *   measured again on the fixed scale (waveScale.ts).
  */
 import { makeClip, clipPoses, type Clip } from '../data/clip.ts';
-import { clipPositions } from '../eval/evaluateClips.ts';
+import { clipPositions } from '../data/clipPositions.ts';
 import { apexFrame, type PositionSequence } from '../metrics/index.ts';
-import { aimArm } from '../rig/aim.ts';
+import { aimArm, type AimRay } from '../rig/aim.ts';
 import type { Arm } from '../rig/objective.ts';
 import { applyFraction, mirrorMap, mirrorPose } from '../rig/pose.ts';
 import { inv, mul, normalize } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
+import { WAVE_EXAGGERATION_SCALE, waveExaggeration, waveMeasure } from './waveScale.ts';
 
 const SIDE = { left: 0, right: 5 } as const;
 const INDEX = 4;
+/** The finger people see, from its base to its tip: what labels and re-aiming point. */
+export const VISIBLE_FINGER: AimRay = ['HandIndex1', 'HandIndex4'];
 
 /** How far the index base has moved from frame 0, relative to the apex: 0 at rest, 1 at the apex. */
 export function reachProfile(x: PositionSequence, arm: Arm, apex: number): Float64Array {
@@ -69,7 +74,8 @@ export function reaimClip(
   const profile = reachProfile(x, l.arm, apex);
   const joint = rig.pointingArm[l.arm];
   const aimed = Float64Array.from(frames[apex]);
-  const { errorDeg } = aimArm(rig, aimed, l.arm === 'left' ? 'Left' : 'Right', joint, target);
+  const side = l.arm === 'left' ? 'Left' : 'Right';
+  const { errorDeg } = aimArm(rig, aimed, side, joint, target, 40, 0.05, VISIBLE_FINGER);
   // delta = apex^-1 * aimed, in the joint's own frame.
   const delta = new Float64Array(4);
   inv(delta, 0, frames[apex], joint * 4);
@@ -139,14 +145,14 @@ export function rescaleWave(rig: Rig, clip: Clip, factor: number, name: string):
       normalize(out[t], j * 4, out[t], j * 4);
     });
   }
-  return makeClip(
-    rig,
-    name,
-    out,
-    { ...l },
-    {
-      ...clip.provenance,
-      augmentation: `swing x${factor} of ${clip.name}`,
-    },
-  );
+  const scaled = clipPositions(rig, makeClip(rig, name, out, l, clip.provenance));
+  const label = {
+    ...l,
+    exaggeration: waveExaggeration(waveMeasure(scaled, l.arm)),
+    exaggerationScale: WAVE_EXAGGERATION_SCALE,
+  };
+  return makeClip(rig, name, out, label, {
+    ...clip.provenance,
+    augmentation: `swing x${factor} of ${clip.name}`,
+  });
 }

@@ -1,28 +1,33 @@
 /**
  * One file to one clip on the canonical rig: parse (three.js loaders), match the skeleton,
- * sample the main animation at 30 fps, trim rest, label. Works on bytes, so the CLI and the
- * browser's file picker share it.
+ * sample the main animation at 30 fps, fold the hips into the body, trim rest, label, flag.
+ * Works on bytes, so the CLI and the browser's file picker share it. Nothing in a clip's label
+ * depends on the other files imported with it.
  */
-import { makeClip, type Clip, type ClipLabel } from '../data/clip.ts';
-import { clipPositions } from '../eval/evaluateClips.ts';
+import { clipFingertips, makeClip, type Clip, type ClipLabel } from '../data/clip.ts';
+import { clipPositions } from '../data/clipPositions.ts';
+import { toTipSequence } from '../metrics/index.ts';
+import type { GestureType } from '../rig/objective.ts';
+import { foldHips } from '../rig/pose.ts';
 import type { Rig } from '../rig/rig.ts';
 import { ImportError } from './fbxCheck.ts';
+import { motionFlags, type ClipFlag } from './flags.ts';
 import { activeRange, labelMotion, type MotionLabel } from './label.ts';
 import { loadAnimatedFile, silenceLoaderWarnings } from './loadFile.ts';
 import { mainAnimation, matchSkeleton, sampleAnimation } from './retarget.ts';
+import { WAVE_EXAGGERATION_SCALE, waveExaggeration } from './waveScale.ts';
 
-export const IMPORTER_VERSION = 'rlanimate-import-1';
+export const IMPORTER_VERSION = 'rlanimate-import-2';
 /** Shorter clips cannot be scored (the smoothness filter spans 11 frames). */
 export const MIN_FRAMES = 12;
-
-export type GestureType = 'point' | 'wave';
 
 export interface ImportedClip {
   clip: Clip;
   motion: MotionLabel;
-  /** Where the type came from, and any disagreement with the motion. */
+  /** Where the type came from. */
   typeSource: 'flag' | 'folder' | 'motion';
-  flags: string[];
+  /** Why the clip should not train as it stands (flags.ts); empty for a clean clip. */
+  flags: ClipFlag[];
   info: { scheme: string; prefix: string; animation: string; sourceFrames: number; kind: string };
 }
 
@@ -41,9 +46,20 @@ export function typeFromFolder(path: string): GestureType | null {
   return null;
 }
 
+/** A file's style name: its base name without extension, as a lower-case slug. */
+export function styleFromPath(path: string): string {
+  const base = (path.split(/[\\/]/).pop() ?? path).replace(/\.[^.]*$/, '');
+  return (
+    base
+      .toLowerCase()
+      .replace(/[^a-z0-9]+/g, '-')
+      .replace(/^-+|-+$/g, '') || 'unnamed'
+  );
+}
+
 /**
  * Imports one file. `type` forces the gesture type; otherwise the folder, otherwise the motion
- * decides. The wave exaggeration is provisional (0.5) until a corpus scales it.
+ * decides. The clip's style group is its own style until a batch groups it with its near-copies.
  */
 export async function importFile(
   rig: Rig,
@@ -61,46 +77,59 @@ export async function importFile(
   } finally {
     quiet.restore();
   }
+  for (const pose of frames) foldHips(rig, pose, pose);
   const name = (path.split(/[\\/]/).pop() ?? path).replace(/\.[^.]*$/, '');
-  const provisional = (label: ClipLabel) =>
-    makeClip(rig, name, frames, label, { source: path, sha256: null, importer: IMPORTER_VERSION });
-  const whole = clipPositions(
-    rig,
-    provisional({ type: 'wave', arm: 'left', exaggeration: 0.5, frames: 0 }),
-  );
+  const style = styleFromPath(path);
+  const provenance = {
+    source: path,
+    sha256: null,
+    importer: IMPORTER_VERSION,
+    style,
+    styleGroup: style,
+  };
+  const unlabelled = (poses: Float64Array[]) =>
+    makeClip(
+      rig,
+      name,
+      poses,
+      { type: 'wave', arm: 'left', exaggeration: 0.5, frames: 0 },
+      provenance,
+    );
   const sampled = frames.length;
-  const range = activeRange(whole);
+  const range = activeRange(clipPositions(rig, unlabelled(frames)));
   if (!range) throw new ImportError('the animation does not move (both hands stay within 1.5 cm)');
   frames = frames.slice(range[0], range[1] + 1);
   if (frames.length < MIN_FRAMES)
     throw new ImportError(
       `only ${frames.length} frames of motion after trimming rest (${MIN_FRAMES} needed)`,
     );
-  const motion = labelMotion(
-    clipPositions(rig, provisional({ type: 'wave', arm: 'left', exaggeration: 0.5, frames: 0 })),
-  );
+  const trimmed = unlabelled(frames);
+  const x = clipPositions(rig, trimmed);
+  const fingertips = clipFingertips(rig, trimmed);
+  const tips = toTipSequence(fingertips, 'fingertips');
+  const motion = labelMotion(x, fingertips);
   const folder = typeFromFolder(path);
   const chosen = type ?? folder ?? motion.motionType;
   const typeSource = type ? 'flag' : folder ? 'folder' : 'motion';
-  const flags: string[] = [];
-  if (chosen !== motion.motionType)
-    flags.push(
-      `labelled ${chosen} (${typeSource}) but the motion looks like ${motion.motionType === 'wave' ? 'waving' : 'pointing'} (${motion.oscillation.reversals} reversals)`,
-    );
   const label: ClipLabel =
     chosen === 'point'
       ? { type: 'point', arm: motion.arm, target: motion.target, frames: 0 }
-      : { type: 'wave', arm: motion.arm, exaggeration: 0.5, frames: 0 };
+      : {
+          type: 'wave',
+          arm: motion.arm,
+          exaggeration: waveExaggeration(motion.waveMeasure),
+          frames: 0,
+          exaggerationScale: WAVE_EXAGGERATION_SCALE,
+        };
   const clip = makeClip(rig, name, frames, label, {
-    source: path,
+    ...provenance,
     sha256: await sha256Hex(bytes),
-    importer: IMPORTER_VERSION,
   });
   return {
     clip,
     motion,
     typeSource,
-    flags,
+    flags: motionFlags(x, tips, rig.fps, chosen, typeSource, motion),
     info: {
       scheme: match.scheme,
       prefix: match.prefix,

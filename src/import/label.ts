@@ -8,15 +8,17 @@
  *   WAVE_REVERSALS or more on one axis (two swings out and back) while the forearm points at
  *   least WAVE_FOREARM_ELEVATION upwards (its 75th percentile), the motion is waving. A reach
  *   out and back turns once or twice; an angry, jabbing point turns often with a level forearm;
- * - the pointing target is on the index finger's ray (wrist to index base) at the apex frame of
- *   the metrics (apexFrame), TARGET_DISTANCE_M beyond the index base (a clip shows a direction,
- *   not a distance);
- * - the wave measure: oscillation amplitude (RMS of that residual) and hand height (90th
- *   percentile of hand above shoulder), both over the arm's length; scaleWaveExaggeration maps
- *   them to [0, 1] over a corpus.
+ * - the pointing target is on the ray of the finger people see, the index finger from its base
+ *   (HandIndex1) to its tip (HandIndex4), at the apex frame of the metrics (apexFrame),
+ *   TARGET_DISTANCE_M beyond the tip (a clip shows a direction, not a distance), so the
+ *   metrics' fingerErrorDeg of a clip against its own label is zero. The wrist to index base
+ *   line (pointingErrorDeg) runs about 13 degrees off it;
+ * - the wave measure (waveScale.ts) on the labelled arm, which maps to the exaggeration on a
+ *   fixed scale.
  */
 import { apexFrame, type PositionSequence } from '../metrics/index.ts';
 import type { Arm } from '../rig/objective.ts';
+import { waveMeasure, type WaveMeasure } from './waveScale.ts';
 
 export const REST_M = 0.015;
 export const REST_MARGIN_FRAMES = 3;
@@ -146,42 +148,42 @@ export function oscillation(x: PositionSequence, arm: Arm): Oscillation {
   };
 }
 
-/** 90th percentile of the hand's height above its shoulder, metres. */
-export function handHeight(x: PositionSequence, arm: Arm): number {
-  const h = Array.from(
-    { length: x.frames },
-    (_, t) => at(x, t, SIDE[arm] + WRIST)[1] - at(x, t, SIDE[arm] + SHOULDER)[1],
-  ).sort((a, b) => a - b);
-  return h[Math.min(h.length - 1, Math.floor(0.9 * h.length))];
-}
-
-/** Distance from shoulder to wrist in the first frame (the arm's length on this rig). */
-function armLength(x: PositionSequence, arm: Arm): number {
-  const s = SIDE[arm];
-  return dist(at(x, 0, s + SHOULDER), at(x, 0, s + 2)) + dist(at(x, 0, s + 2), at(x, 0, s + WRIST));
-}
+/** Per frame, the left then the right index fingertip (HandIndex4), root frame: [frames][2][3]. */
+export type Fingertips = ArrayLike<ArrayLike<ArrayLike<number>>>;
 
 export interface MotionLabel {
   arm: Arm;
   travelM: { left: number; right: number };
   motionType: 'point' | 'wave';
   oscillation: Oscillation;
-  /** Wave measure inputs, relative to the arm's length. */
-  waveMeasure: { amplitude: number; height: number };
+  waveMeasure: WaveMeasure;
   apexFrame: number;
   target: [number, number, number];
 }
 
-export function labelMotion(x: PositionSequence): MotionLabel {
+/** The visible finger at frame t: its base (HandIndex1) and its unit direction to the tip. */
+function fingerRay(
+  x: PositionSequence,
+  tips: Fingertips,
+  t: number,
+  arm: Arm,
+): { tip: number[]; direction: number[] } {
+  const base = at(x, t, SIDE[arm] + INDEX);
+  const tip = Array.from(tips[t][arm === 'left' ? 0 : 1]);
+  const ray = [tip[0] - base[0], tip[1] - base[1], tip[2] - base[2]];
+  const n = Math.hypot(...ray) || 1;
+  return { tip, direction: ray.map((v) => v / n) };
+}
+
+/** Labels a motion from its 10 metric joints and its fingertips (both root frame, per frame). */
+export function labelMotion(x: PositionSequence, tips: Fingertips): MotionLabel {
+  if (tips.length !== x.frames)
+    throw new Error(`${tips.length} frames of fingertips for ${x.frames} frames of motion`);
   const travelM = { left: wristTravel(x, 'left'), right: wristTravel(x, 'right') };
   const arm: Arm = travelM.left >= travelM.right ? 'left' : 'right';
   const osc = oscillation(x, arm);
-  const length = armLength(x, arm);
   const apex = apexFrame(x, arm);
-  const w = at(x, apex, SIDE[arm] + WRIST),
-    i = at(x, apex, SIDE[arm] + INDEX);
-  const ray = [i[0] - w[0], i[1] - w[1], i[2] - w[2]];
-  const n = Math.hypot(...ray) || 1;
+  const { tip, direction } = fingerRay(x, tips, apex, arm);
   const round = (v: number) => Math.round(v * 1e6) / 1e6;
   return {
     arm,
@@ -191,31 +193,12 @@ export function labelMotion(x: PositionSequence): MotionLabel {
         ? 'wave'
         : 'point',
     oscillation: osc,
-    waveMeasure: { amplitude: osc.amplitudeM / length, height: handHeight(x, arm) / length },
+    waveMeasure: waveMeasure(x, arm),
     apexFrame: apex,
-    target: [0, 1, 2].map((c) => round(i[c] + (ray[c] / n) * TARGET_DISTANCE_M)) as [
+    target: [0, 1, 2].map((c) => round(tip[c] + direction[c] * TARGET_DISTANCE_M)) as [
       number,
       number,
       number,
     ],
   };
-}
-
-export type WaveMeasure = MotionLabel['waveMeasure'];
-
-/**
- * Exaggeration in [0, 1] over a corpus: amplitude and height are each min-max scaled over the
- * corpus and averaged, and the average is min-max scaled again, so the corpus spans exactly
- * [0, 1]. The returned function applies the corpus's scale to any measure (a re-scaled wave
- * too), clamped to [0, 1].
- */
-export function waveExaggerationScale(corpus: WaveMeasure[]): (m: WaveMeasure) => number {
-  if (corpus.length === 0) throw new Error('no waves to scale the exaggeration over');
-  const span = (xs: number[]) => [Math.min(...xs), Math.max(...xs)];
-  const unit = ([lo, hi]: number[], v: number) => (hi > lo ? (v - lo) / (hi - lo) : 0.5);
-  const a = span(corpus.map((m) => m.amplitude));
-  const h = span(corpus.map((m) => m.height));
-  const mean = (m: WaveMeasure) => (unit(a, m.amplitude) + unit(h, m.height)) / 2;
-  const overall = span(corpus.map(mean));
-  return (m) => Math.round(Math.min(1, Math.max(0, unit(overall, mean(m)))) * 1e4) / 1e4;
 }

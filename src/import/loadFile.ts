@@ -1,12 +1,14 @@
 /**
  * Parses an FBX or glTF/GLB file's bytes with three.js's own loaders, in Node as in the browser.
  * Textures are never needed to import motion, so every image goes to a placeholder loader: in
- * Node there is no DOM to decode them, and in the browser it saves the work.
+ * Node there is no DOM to decode them, and in the browser it saves the work. FBX files first lose
+ * what would make FBXLoader use the DOM itself (fbxDomFree.ts).
  */
 import { LoadingManager, Texture, type AnimationClip, type Object3D } from 'three';
 import { FBXLoader } from 'three/examples/jsm/loaders/FBXLoader.js';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { ImportError, checkBinaryFbx, sniffFormat, type FileKind } from './fbxCheck.ts';
+import { domFreeAsciiFbx, domFreeBinaryFbx } from './fbxDomFree.ts';
 
 export interface LoadedFile {
   kind: FileKind;
@@ -34,7 +36,9 @@ class PlaceholderTextureLoader {
 
 function textureFreeManager(): LoadingManager {
   const manager = new LoadingManager();
-  // getHandler() is asked with the image's extension (FBX) or URL (glTF); match them all.
+  // getHandler() is asked with the image's extension (FBX: '.png', '.tga', '.' + whatever follows
+  // the file name's last dot) or URL (glTF); match them all, so FBXLoader's own TextureLoader
+  // (which needs the DOM's image element) is never used.
   manager.addHandler(/.*/, new PlaceholderTextureLoader() as never);
   return manager;
 }
@@ -46,7 +50,10 @@ function asArrayBuffer(bytes: Uint8Array): ArrayBuffer {
 /** Parses the file; a file the loaders cannot read becomes an ImportError naming why. */
 export async function loadAnimatedFile(bytes: Uint8Array): Promise<LoadedFile> {
   const kind = sniffFormat(bytes);
-  if (kind === 'fbx-binary') checkBinaryFbx(bytes);
+  if (kind === 'fbx-binary') {
+    checkBinaryFbx(bytes);
+    bytes = domFreeBinaryFbx(bytes);
+  } else if (kind === 'fbx-ascii') bytes = domFreeAsciiFbx(bytes);
   const silenced = silenceLoaderWarnings();
   try {
     if (kind === 'glb' || kind === 'gltf') {

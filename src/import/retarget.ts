@@ -4,7 +4,7 @@
  * correction that aligns the canonical bone direction with the real one, so a skeleton of other
  * proportions, a rest pose that is not an exact T-pose, a unit scale of 100 or a Z-up export all
  * give the same canonical motion. Only rotations are kept (the canonical hips stay at the
- * origin, as DESIGN.md's clip format has it).
+ * origin, as the clip format of docs/contract.md, "Clips" has it).
  */
 import {
   AnimationMixer,

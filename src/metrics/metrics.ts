@@ -1,24 +1,30 @@
 /**
- * The paper's metrics (DESIGN.md section 6), the same definitions as
- * training/rlanimate/metrics.py: score (eq. 8, 9), smoothness, jitter, pointing error, wrist jerk.
+ * The paper's metrics (docs/contract.md, "Metrics"), the same definitions as
+ * training/rlanimate/metrics.py: score (eq. 8, 9), smoothness, jitter, pointing error, wrist jerk;
+ * and beside them for real motion (the same section): the score without its penalty, the mean joint
+ * error, the largest joint step and the pointing error on the visible finger (wave swings and
+ * torso penetration are in swings.ts and penetration.ts).
  */
+import { INDEX, SIDE, TIP_SIDE, WRIST } from './joints.ts';
 import { createSavgol, savgolFilter } from './savgol.ts';
 import {
   FRAME_SIZE,
   MetricInputError,
   SEQUENCE_JOINTS,
+  TIP_FRAME_SIZE,
+  checkArm,
   checkMinFrames,
   checkSameLength,
+  checkTips,
   type PositionSequence,
+  type TipSequence,
 } from './sequence.ts';
 
 export const SG_WINDOW = 11;
 export const SG_ORDER = 3;
 export const PENALTY_BASE = 1.01;
 export const FPS = 30;
-const SIDE = { left: 0, right: 5 } as const;
-const WRIST = 3,
-  INDEX = 4;
+const DEG = 180 / Math.PI;
 
 const filter = createSavgol(SG_WINDOW, SG_ORDER);
 
@@ -168,7 +174,8 @@ export function apexFrame(x: PositionSequence, arm: 'left' | 'right'): number {
 
 /**
  * Angle (degrees) between the hand's pointing direction (wrist to index base) and the direction
- * from the index base to the target, at the apex frame.
+ * from the index base to the target, at the apex frame. The visible finger runs about 13 degrees
+ * off this line: fingerErrorDeg, on the fingertip, is the measure of record.
  */
 export function pointingErrorDeg(
   x: PositionSequence,
@@ -193,4 +200,101 @@ export function pointingErrorDeg(
     throw new MetricInputError('target is at the index finger: no direction to compare');
   const cos = (hand[0] * toTarget[0] + hand[1] * toTarget[1] + hand[2] * toTarget[2]) / (nh * nt);
   return (Math.acos(Math.min(1, Math.max(-1, cos))) * 180) / Math.PI;
+}
+
+/** 100 - sum error_t / frames: the score without eq. 9's log penalty. */
+export function scoreWithoutPenalty(gen: PositionSequence, ref: PositionSequence): number {
+  const e = frameErrors(gen, ref);
+  let total = 0;
+  for (const err of e) total += err;
+  return 100 - total / e.length;
+}
+
+/** 100 * mean over frames and the 10 joints of |gen_tj - ref_tj| (Euclidean), centimetres. */
+export function meanJointErrorCm(gen: PositionSequence, ref: PositionSequence): number {
+  checkSameLength(gen, ref);
+  checkMinFrames(gen, 'gen', 1);
+  let sum = 0;
+  for (let k = 0; k < gen.data.length; k += 3) {
+    const dx = gen.data[k] - ref.data[k],
+      dy = gen.data[k + 1] - ref.data[k + 1],
+      dz = gen.data[k + 2] - ref.data[k + 2];
+    sum += Math.sqrt(dx * dx + dy * dy + dz * dz);
+  }
+  return (100 * sum) / (gen.frames * SEQUENCE_JOINTS);
+}
+
+/** The largest per-frame move of one joint: its size, the frame it arrives at, the joint. */
+export interface JointStep {
+  stepM: number;
+  /** 1..frames-1: the joint moves from frame - 1 to frame */
+  frame: number;
+  /** 0..9 in description-joint order */
+  joint: number;
+}
+
+/**
+ * max over t >= 1 and joints j of |x_tj - x_(t-1)j| (Euclidean, metres): a "pop". The first
+ * (frame, then joint) of equal largest moves is the one named.
+ */
+export function maxJointStep(x: PositionSequence): JointStep {
+  checkMinFrames(x, 'positions', 2);
+  const best: JointStep = { stepM: -1, frame: 1, joint: 0 };
+  for (let t = 1; t < x.frames; t++) {
+    for (let j = 0; j < SEQUENCE_JOINTS; j++) {
+      const o = t * FRAME_SIZE + j * 3,
+        p = o - FRAME_SIZE;
+      const dx = x.data[o] - x.data[p],
+        dy = x.data[o + 1] - x.data[p + 1],
+        dz = x.data[o + 2] - x.data[p + 2];
+      const step = Math.sqrt(dx * dx + dy * dy + dz * dz);
+      if (step > best.stepM) {
+        best.stepM = step;
+        best.frame = t;
+        best.joint = j;
+      }
+    }
+  }
+  return best;
+}
+
+/** The largest per-frame move of any of the 10 joints, metres (maxJointStep says where). */
+export function maxJointStepM(x: PositionSequence): number {
+  return maxJointStep(x).stepM;
+}
+
+/**
+ * The pointing error on the visible index finger, the measure of record: at the apex frame t of x
+ * (apexFrame), the angle (degrees) between tip_t - base_t and target - base_t, base the arm's
+ * index base (HandIndex1) and tip its fingertip (HandIndex4) from tips.
+ */
+export function fingerErrorDeg(
+  x: PositionSequence,
+  tips: TipSequence,
+  target: ArrayLike<number>,
+  arm: 'left' | 'right',
+): number {
+  checkArm(arm);
+  checkMinFrames(x, 'positions', 1);
+  checkTips(tips, x.frames);
+  if (target.length !== 3 || !Array.from(target).every(Number.isFinite)) {
+    throw new MetricInputError('target must be three finite numbers');
+  }
+  const t = apexFrame(x, arm);
+  const b = t * FRAME_SIZE + (SIDE[arm] + INDEX) * 3,
+    k = t * TIP_FRAME_SIZE + TIP_SIDE[arm] * 3;
+  const fx = tips.data[k] - x.data[b],
+    fy = tips.data[k + 1] - x.data[b + 1],
+    fz = tips.data[k + 2] - x.data[b + 2];
+  const tx = target[0] - x.data[b],
+    ty = target[1] - x.data[b + 1],
+    tz = target[2] - x.data[b + 2];
+  const nf = Math.sqrt(fx * fx + fy * fy + fz * fz),
+    nt = Math.sqrt(tx * tx + ty * ty + tz * tz);
+  if (nf < 1e-9)
+    throw new MetricInputError(`tips: the ${arm} fingertip is at the index base at frame ${t}`);
+  if (nt < 1e-9)
+    throw new MetricInputError('target is at the index finger: no direction to compare');
+  const cos = (fx * tx + fy * ty + fz * tz) / (nf * nt);
+  return Math.acos(Math.min(1, Math.max(-1, cos))) * DEG;
 }

@@ -1,6 +1,7 @@
 /**
  * Aims a pointing arm: finds the upper arm's rotation (a delta from its current local rotation)
- * that makes the hand's direction (wrist to index base) point at a target from the index base.
+ * that makes the hand's direction (wrist to index base, or another ray on the arm such as the
+ * visible finger, index base to tip) point at a target from the ray's end.
  * Damped least squares over the 3-vector of the delta, with a numerical Jacobian: the chain is
  * short and FK is cheap, so this is simpler and more robust than an analytic solution that must
  * account for the collar, torso and elbow poses the caller has already set.
@@ -16,6 +17,10 @@ export interface AimResult {
   iterations: number;
 }
 
+/** The joints (without side) whose line is aimed: from, to. */
+export type AimRay = readonly [string, string];
+export const HAND_RAY: AimRay = ['Hand', 'HandIndex1'];
+
 function handError(
   rig: Rig,
   pose: Float64Array,
@@ -23,10 +28,11 @@ function handError(
   target: ArrayLike<number>,
   out: Float64Array,
   buffers = createPoseBuffers(rig.joints.length),
+  ray: AimRay = HAND_RAY,
 ): number {
   const p = fkRig(rig, pose, buffers).positions;
-  const w = rig.index(`${side}Hand`) * 3,
-    i = rig.index(`${side}HandIndex1`) * 3;
+  const w = rig.index(`${side}${ray[0]}`) * 3,
+    i = rig.index(`${side}${ray[1]}`) * 3;
   const h = [p[i] - p[w], p[i + 1] - p[w + 1], p[i + 2] - p[w + 2]];
   const t = [target[0] - p[i], target[1] - p[i + 1], target[2] - p[i + 2]];
   const nh = Math.hypot(...h),
@@ -45,6 +51,7 @@ export function aimArm(
   target: ArrayLike<number>,
   maxIterations = 40,
   toleranceDeg = 0.05,
+  ray: AimRay = HAND_RAY,
 ): AimResult {
   const buffers = createPoseBuffers(rig.joints.length);
   const r = new Float64Array(3),
@@ -53,8 +60,8 @@ export function aimArm(
   const trial = new Float64Array(pose.length);
   const step = new Float64Array(3);
   const eps = 1e-5;
-  swingTowards(rig, pose, side, joint, target, buffers);
-  let err = handError(rig, pose, side, target, r, buffers);
+  swingTowards(rig, pose, side, joint, target, buffers, ray[1]);
+  let err = handError(rig, pose, side, target, r, buffers, ray);
   let it = 0;
   for (; it < maxIterations && err > toleranceDeg; it++) {
     for (let k = 0; k < 3; k++) {
@@ -62,7 +69,7 @@ export function aimArm(
       step.fill(0);
       step[k] = eps;
       rotateLocal(trial, joint, step);
-      handError(rig, trial, side, target, rp, buffers);
+      handError(rig, trial, side, target, rp, buffers, ray);
       for (let c = 0; c < 3; c++) jac[c * 3 + k] = (rp[c] - r[c]) / eps;
     }
     // (J^T J + lambda I) dx = -J^T r
@@ -84,14 +91,14 @@ export function aimArm(
     const norm = Math.hypot(step[0], step[1], step[2]);
     if (norm > 0.3) for (let k = 0; k < 3; k++) step[k] *= 0.3 / norm;
     rotateLocal(pose, joint, step);
-    err = handError(rig, pose, side, target, r, buffers);
+    err = handError(rig, pose, side, target, r, buffers, ray);
   }
   return { errorDeg: err, iterations: it };
 }
 
 /**
- * A first guess: swing the joint by the shortest arc that takes the joint-to-index-base
- * direction onto the joint-to-target direction. Starting from a hanging arm, the hand points
+ * A first guess: swing the joint by the shortest arc that takes the joint-to-ray-end (index
+ * base, or tip) direction onto the joint-to-target direction. Starting from a hanging arm, the hand points
  * away from a high target and the least-squares step alone would stall there.
  */
 function swingTowards(
@@ -101,11 +108,12 @@ function swingTowards(
   joint: number,
   target: ArrayLike<number>,
   buffers: ReturnType<typeof createPoseBuffers>,
+  end: string,
 ): void {
   const fk = fkRig(rig, pose, buffers);
   const p = fk.positions;
   const j = joint * 3,
-    i = rig.index(`${side}HandIndex1`) * 3;
+    i = rig.index(`${side}${end}`) * 3;
   const u = [p[i] - p[j], p[i + 1] - p[j + 1], p[i + 2] - p[j + 2]];
   const w = [target[0] - p[j], target[1] - p[j + 1], target[2] - p[j + 2]];
   const nu = Math.hypot(...u),

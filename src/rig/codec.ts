@@ -83,23 +83,26 @@ export function decodeAction(
   return out;
 }
 
+/** Writes joint k's action components, from its local rotation q[qi..qi+4], to out[3k..3k+3]. */
+function encodeJoint(codec: ActionCodec, q: Vec, qi: number, k: number, out: Vec): void {
+  const r = codec.ranges;
+  inv(_q, 0, codec.neutral, k * 4);
+  mul(_q, 0, _q, 0, q, qi);
+  log(_v, 0, _q, 0);
+  for (let c = 0; c < 3; c++) {
+    const lo = r[(k * 3 + c) * 2],
+      hi = r[(k * 3 + c) * 2 + 1];
+    out[k * 3 + c] = (_v[c] - lo) / (hi - lo);
+  }
+}
+
 /** Local rotations [K * 4] of the action joints -> action [3K] (not clamped). */
 export function encodeAction(
   codec: ActionCodec,
   rotations: Vec,
   out: Vec = new Float64Array(codec.size),
 ): Vec {
-  const r = codec.ranges;
-  for (let k = 0; k < codec.joints.length; k++) {
-    inv(_q, 0, codec.neutral, k * 4);
-    mul(_q, 0, _q, 0, rotations, k * 4);
-    log(_v, 0, _q, 0);
-    for (let c = 0; c < 3; c++) {
-      const lo = r[(k * 3 + c) * 2],
-        hi = r[(k * 3 + c) * 2 + 1];
-      out[k * 3 + c] = (_v[c] - lo) / (hi - lo);
-    }
-  }
+  for (let k = 0; k < codec.joints.length; k++) encodeJoint(codec, rotations, k * 4, k, out);
   return out;
 }
 
@@ -111,7 +114,23 @@ export function poseFromAction(
   out: Vec = new Float64Array(rig.joints.length * 4),
 ): Vec {
   for (let i = 0; i < rig.neutral.length; i++) out[i] = rig.neutral[i];
+  setActionJoints(codec, action, out);
+  return out;
+}
+
+/** Writes the decoded action joints into a full local pose [J * 4], leaving the others as they are. */
+export function setActionJoints(codec: ActionCodec, action: Vec, pose: Vec): void {
   for (let k = 0; k < codec.joints.length; k++)
-    decodeJoint(codec, action, k, out, codec.joints[k] * 4);
+    decodeJoint(codec, action, k, pose, codec.joints[k] * 4);
+}
+
+/** A full local pose [J * 4] -> the action [3K] of its action joints (not clamped). */
+export function encodePose(
+  codec: ActionCodec,
+  pose: Vec,
+  out: Vec = new Float64Array(codec.size),
+): Vec {
+  for (let k = 0; k < codec.joints.length; k++)
+    encodeJoint(codec, pose, codec.joints[k] * 4, k, out);
   return out;
 }

@@ -4,3 +4,4 @@ export * from './fk.ts';
 export * from './codec.ts';
 export * from './objective.ts';
 export * from './description.ts';
+export * from './cues.ts';

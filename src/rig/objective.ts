@@ -1,6 +1,6 @@
 /**
- * The 6-dim objective o = [type, arm, a1, a2, a3, t/N] (the paper's Table 1, DESIGN.md
- * section 3): point carries the unit vector from the pointing shoulder's rest position to the
+ * The 6-dim objective o = [type, arm, a1, a2, a3, t/N] (the paper's Table 1; docs/contract.md,
+ * "Encodings"): point carries the unit vector from the pointing shoulder's rest position to the
  * target, wave its exaggeration three times; t runs 1..N.
  */
 import { fkRig } from './fk.ts';
@@ -12,6 +12,8 @@ export type Arm = 'left' | 'right';
 export type Gesture =
   | { type: 'point'; target: ArrayLike<number>; arm: Arm }
   | { type: 'wave'; exaggeration: number; arm: Arm };
+/** The two behaviours: 'point' (objective type 1) and 'wave' (type 2). */
+export type GestureType = Gesture['type'];
 
 function checkArm(arm: unknown): asserts arm is Arm {
   if (arm !== 'left' && arm !== 'right')

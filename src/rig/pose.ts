@@ -1,6 +1,7 @@
 /**
  * Whole-pose helpers over local rotations [J * 4] of the canonical rig: setting a joint as a
- * delta from neutral, blending between poses, and mirroring left and right.
+ * delta from neutral, blending between poses, mirroring left and right, and folding the hips'
+ * rotation into the joints below them.
  */
 import { exp, inv, log, mul, type Vec } from './quat.ts';
 import type { Rig } from './rig.ts';
@@ -76,4 +77,32 @@ export function mirrorPose(map: Int32Array, pose: Vec, out: Vec): void {
     out[o + 2] = -pose[s + 2];
     out[o + 3] = -pose[s + 3];
   }
+}
+
+const rootJoints = new WeakMap<Int32Array, { root: number; children: Int32Array }>();
+
+/**
+ * out = pose with the root's (Hips') local rotation folded into its children (Spine and both
+ * UpLegs: child' = hips * child, kept with w >= 0) and the root at identity: every joint keeps
+ * its orientation in the root frame. The learned action has no hips, so this is how a clip
+ * standing turned, kneeling or sitting keeps its upper body's orientation. `out` may be `pose`.
+ * Allocates nothing (after a rig's first call).
+ */
+export function foldHips(rig: Rig, pose: Vec, out: Vec): void {
+  let joints = rootJoints.get(rig.parents);
+  if (!joints) {
+    const root = rig.parents.indexOf(-1);
+    const children = Int32Array.from(rig.joints.keys()).filter((j) => rig.parents[j] === root);
+    rootJoints.set(rig.parents, (joints = { root, children }));
+  }
+  const r = joints.root * 4;
+  for (let k = 0; k < 4; k++) _q[k] = pose[r + k];
+  if (out !== pose) for (let i = 0; i < pose.length; i++) out[i] = pose[i];
+  for (let i = 0; i < joints.children.length; i++) {
+    const c = joints.children[i] * 4;
+    mul(out, c, _q, 0, pose, c);
+    if (out[c] < 0) for (let k = 0; k < 4; k++) out[c + k] = -out[c + k];
+  }
+  out[r] = 1;
+  out[r + 1] = out[r + 2] = out[r + 3] = 0;
 }

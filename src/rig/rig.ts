@@ -1,7 +1,7 @@
 /**
- * The canonical rig (DESIGN.md section 2), read from rig/canonical-rig.json, the same file the
- * Python side reads. Joint names are Mixamo's without prefix; offsets are in world axes of an
- * identity-rest T-pose; quaternions are [w, x, y, z].
+ * The canonical rig (docs/contract.md, "The rig"), read from rig/canonical-rig.json, the same
+ * file the Python side reads. Joint names are Mixamo's without prefix; offsets are in world axes
+ * of an identity-rest T-pose; quaternions are [w, x, y, z].
  */
 import rigJson from '../../rig/canonical-rig.json';
 import { normalize } from './quat.ts';

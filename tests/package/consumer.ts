@@ -8,8 +8,8 @@ export async function embed(scene: Scene): Promise<(dt: number) => Promise<void>
   const binding = new MixamoBinding(canonicalRig, scene);
   agent.onEnd((e: GestureEnd) => console.log(e.gesture.type, e.frames));
   agent.point({ target: [0.8, 0.5, 1.5] });
-  return async () => {
-    await pool.step();
-    binding.update(agent.pose);
+  return async (dt) => {
+    await pool.update(dt);
+    binding.update(agent.displayPose);
   };
 }

@@ -28,8 +28,10 @@ def test_metrics_command_matches_python(tmp_path, seed):
     ref = rng.uniform(-0.5, 0.5, (1, 10, 3)) + 0.1 * np.sin(6 * t + rng.uniform(0, 6, (1, 10, 3)))
     gen = ref + rng.normal(0, 0.004 * seed, ref.shape)
     target = rng.uniform(-2, 2, 3)
+    tips = gen[:, [4, 9]] + rng.normal(0, 0.05, (frames, 2, 3))
     (tmp_path / "gen.json").write_text(json.dumps(gen.tolist()))
     (tmp_path / "ref.json").write_text(json.dumps(ref.tolist()))
+    (tmp_path / "tips.json").write_text(json.dumps(tips.tolist()))
     arm = "left" if seed % 2 else "right"
     out = run_cli(
         "metrics",
@@ -40,6 +42,8 @@ def test_metrics_command_matches_python(tmp_path, seed):
         "--target=" + ",".join(map(str, target)),
         "--arm",
         arm,
+        "--tips",
+        str(tmp_path / "tips.json"),
     )
     assert out.returncode == 0, out.stderr
     got = json.loads(out.stdout)
@@ -47,3 +51,15 @@ def test_metrics_command_matches_python(tmp_path, seed):
     assert got["smoothness"] == pytest.approx(metrics.smoothness(gen, ref), rel=1e-9)
     assert got["jerk"] == pytest.approx(metrics.wrist_jerk(gen), rel=1e-9)
     assert got["pointingErrorDeg"] == pytest.approx(metrics.pointing_error_deg(gen, target, arm), rel=1e-9)
+    assert got["scoreWithoutPenalty"] == pytest.approx(metrics.score_without_penalty(gen, ref), rel=1e-9)
+    assert got["meanJointErrorCm"] == pytest.approx(metrics.mean_joint_error_cm(gen, ref), rel=1e-9)
+    assert got["maxJointStepM"] == pytest.approx(metrics.max_joint_step_m(gen), rel=1e-9)
+    assert got["torsoPenetrationM"] == pytest.approx(metrics.torso_penetration_m(gen), rel=1e-9, abs=1e-12)
+    assert got["fingerErrorDeg"] == pytest.approx(metrics.finger_error_deg(gen, tips, target, arm), rel=1e-9)
+    for name, x in (("gen", gen), ("ref", ref)):
+        swings = metrics.wave_swings(x, arm)
+        assert got["waveSwings"][name]["reversals"] == swings.reversals
+        assert got["waveSwings"][name]["raisedFrames"] == swings.raised_frames
+        assert got["waveSwings"][name]["amplitudeDeg"] == pytest.approx(
+            swings.amplitude_deg, rel=1e-9, abs=1e-12
+        )

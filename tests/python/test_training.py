@@ -1,4 +1,5 @@
-"""Algorithm 1 end to end on tiny models: a smoke run per variant, exact resume, export parity."""
+"""Algorithm 1 end to end on tiny models: a smoke run per variant, exact resume, recipes, export
+parity and the contract, the report."""
 
 import json
 
@@ -8,11 +9,12 @@ import pytest
 import torch
 
 from rlanimate import train as train_mod
-from rlanimate.config import ModelConfig, TrainConfig
+from rlanimate.checkpoint import load_run
+from rlanimate.config import SIZES, TrainConfig, load_recipe
 from rlanimate.export import export
 from rlanimate.rig import load_rig
 
-TINY = ModelConfig(task_size=8, behaviour_size=8, stochastic_size=4, hidden_size=16)
+TINY = SIZES["tiny"]
 
 
 def tiny(**kw) -> TrainConfig:
@@ -37,6 +39,7 @@ def test_smoke_run_each_variant(procedural_dataset, tmp_path, variant):
     assert trainer.epoch == 2 and trainer.history.episodes == 4  # two behaviours per epoch
     losses = trainer.history.losses[-1]
     assert all(np.isfinite(v) for v in losses.values())
+    assert {"description", "kl", "imitation", "position", "finger", "style"} <= set(losses)
     scores = trainer.history.scores[-1]
     assert set(scores["test"]) == {"wave", "point", "both"} and np.isfinite(scores["test"]["both"]["score"])
     assert (tmp_path / variant / "checkpoint.pt").exists()
@@ -79,11 +82,13 @@ def test_refuses_to_overwrite_or_resume_wrongly(procedural_dataset, tmp_path):
         train_mod.train(
             procedural_dataset, tmp_path / "none", tiny(), resume=True, progress=False, eval_every=0
         )
+    saved = (tmp_path / "r" / "checkpoint.pt").read_bytes()
     (tmp_path / "r" / "checkpoint.pt").write_bytes(b"garbage")
     with pytest.raises(ValueError, match="not a readable checkpoint"):
         train_mod.train(
             procedural_dataset, tmp_path / "r", tiny(epochs=1), resume=True, progress=False, eval_every=0
         )
+    assert saved[:2] == b"PK"  # a torch zip archive: what a finished save leaves
 
 
 def test_bad_dataset_and_config(tmp_path):
@@ -93,48 +98,83 @@ def test_bad_dataset_and_config(tmp_path):
         tiny(variant="magic")
     with pytest.raises(ValueError, match="epochs must be at least 1"):
         tiny(epochs=0)
+    with pytest.raises(ValueError, match="restart_probability must be in"):
+        tiny(restart_probability=1.5)
+
+
+def test_recipes_name_what_differs_and_refuse_what_is_unknown(tmp_path):
+    shipped = load_recipe("shipped")
+    assert shipped.mode == "both" and shipped.variant == "rlanimate"
+    paper = load_recipe("paper")
+    assert paper.model.style_size == 0 and paper.position_weight == 0 and not paper.mirror
+    assert load_recipe("no-style").model.style_size == 0
+    bad = tmp_path / "bad.toml"
+    bad.write_text("epochs = 3\nwave_jitter = 0.1\n")
+    with pytest.raises(ValueError, match="unknown training settings: wave_jitter"):
+        load_recipe(bad)
+    bad.write_text("epochs = [\n")
+    with pytest.raises(ValueError, match="not a TOML recipe"):
+        load_recipe(bad)
+    bad.write_text('model = "huge"\n')
+    with pytest.raises(ValueError, match="model size must be one of"):
+        load_recipe(bad)
+    with pytest.raises(ValueError, match="cannot read the recipe"):
+        load_recipe(tmp_path / "missing.toml")
 
 
 def test_cli_reports_errors_with_exit_2(tmp_path, capsys):
     assert train_mod.main(["--data", str(tmp_path), "--out", str(tmp_path / "o")]) == 2
     assert "no readable index.json" in capsys.readouterr().err
+    assert train_mod.main(["--data", str(tmp_path), "--out", str(tmp_path / "o"), "--recipe", "nope"]) == 2
+    assert "cannot read the recipe" in capsys.readouterr().err
 
 
-def test_hand_shapes_are_the_clips_mean_finger_poses(procedural_dataset):
-    from rlanimate.clips import load_dataset
-    from rlanimate.hand_shapes import finger_joints, hand_shapes
-
-    rig = load_rig()
-    data = load_dataset(procedural_dataset, rig)
-    shapes = hand_shapes(data, rig)
-    left = finger_joints(rig, "Left")
-    assert shapes["joints"]["left"] == [rig.joints[j] for j in left]
-    assert "LeftHandIndex1" not in shapes["joints"]["left"]  # in the action
-    middle = shapes["joints"]["left"].index("LeftHandMiddle2")
-    # The procedural pointing hand curls its middle finger; the waving hand stays open.
-    curl = lambda q: 2 * float(torch.acos(torch.clamp(torch.tensor(q[0]).abs(), max=1.0)))  # noqa: E731
-    neutral = rig.neutral[rig.index("LeftHandMiddle2")].tolist()
-    assert curl(shapes["point"]["left"][middle]) > curl(neutral) + 0.5
-    assert abs(curl(shapes["wave"]["left"][middle]) - curl(neutral)) < 0.05
+def test_cli_records_the_recipe_and_its_overrides(procedural_dataset, tmp_path, capsys):
+    recipe = tmp_path / "smoke.toml"
+    recipe.write_text('epochs = 1\nupdates_per_epoch = 1\nchunks = 2\nchunk_length = 6\nmodel = "tiny"\n')
+    code = train_mod.main(
+        [
+            "--data",
+            str(procedural_dataset),
+            "--out",
+            str(tmp_path / "run"),
+            "--recipe",
+            str(recipe),
+            "--seed",
+            "4",
+        ]
+    )
+    assert code == 0, capsys.readouterr().err
+    run = load_run(tmp_path / "run")
+    assert run.training["recipe"]["file"] == "smoke.toml"
+    assert run.training["recipe"]["text"] == recipe.read_text()
+    assert run.training["recipe"]["overrides"] == {"seed": 4} and run.config.seed == 4
 
 
 def test_export_matches_torch_and_the_contract(procedural_dataset, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # the fixture names its models folder relative to here
-    trainer = train_mod.train(procedural_dataset, tmp_path / "run", tiny(), progress=False, eval_every=0)
+    train_mod.train(procedural_dataset, tmp_path / "run", tiny(), progress=False, eval_every=0)
     out = tmp_path / "models"
-    state = trainer.state_dict()
-    agent, rig, codec, config, training = train_mod.prepare_from_checkpoint(
-        {**state, "history": state["history"]}, tmp_path / "run"
-    )
-    manifest = export(agent, rig, codec, config, out, training, {}, fixture=tmp_path / "parity.json")
+    run = load_run(tmp_path / "run")
+    manifest = export(run, out, {}, procedural_dataset, fixture=tmp_path / "parity.json")
     assert manifest["evaluation"]["parityMaxAbsDiff"] < 1e-4
     assert manifest["rigSha256"] == load_rig().sha256
+    assert manifest["formatVersion"] == 2
     assert manifest["training"]["sampleEpisodes"] == 4
+    sizes = manifest["sizes"]
+    assert sizes["condition"] == sizes["style"] + 45 + 2
+    assert [p["name"] for p in manifest["condition"]["layout"]] == ["style", "start", "cues"]
+    # Every style is listed with its vector and the training clips it came from.
+    assert [s["name"] for s in manifest["styles"]] == run.styles
+    assert all(len(s["vector"]) == sizes["style"] and s["clips"] for s in manifest["styles"])
+    assert manifest["defaultStyles"]["point"] in run.styles
+    assert len(manifest["restPose"]) == len(load_rig().joints)
     step = manifest["models"]["step"]
     assert [t["name"] for t in step["inputs"]] == ["state"]
     assert [t["name"] for t in step["outputs"]] == ["next"]
     assert [p["name"] for p in step["layout"]["state"]] == [
         "objective",
+        "condition",
         "action_prev",
         "h_prev",
         "g_prev",
@@ -146,43 +186,50 @@ def test_export_matches_torch_and_the_contract(procedural_dataset, tmp_path, mon
         assert tensor["shape"][1] == sum(p["size"] for p in step["layout"][row])
     # One node per GRU cell, where torch's GRUCell export is a dozen: the runtime pays per node.
     assert sum(n.op_type == "GRU" for n in onnx.load(str(out / "step.onnx")).graph.node) == 2
+    inputs = {
+        name: [v.name for v in onnx.load(str(out / f"{name}.onnx")).graph.input]
+        for name in ("portrayal", "behaviour", "animation")
+    }
+    assert inputs["portrayal"] == ["objective", "condition"]
+    assert inputs["animation"] == ["h", "g", "z", "start"]
     for name in ("portrayal", "behaviour", "animation", "step"):
         model = onnx.load(str(out / f"{name}.onnx"))
         assert model.opset_import[0].version >= 17
         for value in model.graph.input:
             dims = value.type.tensor_type.shape.dim
             assert dims[0].dim_param == "B" and dims[1].dim_value > 0
-    assert not list(out.glob("*.tmp"))
+    assert not [p for p in out.iterdir() if ".tmp" in p.name]
     vectors = json.loads((tmp_path / "parity.json").read_text())
-    assert len(vectors["actions"]) == 100
+    assert len(vectors["actions"]) == 100 and len(vectors["conditions"]) == 100
     assert vectors["models"] == "models"
+    assert (out / "README.md").read_text().startswith("# RLAnimate agent")
 
 
-def test_single_state_step_takes_the_real_description_in_its_state_row(tmp_path):
-    from rlanimate.codec import default_codec
-    from rlanimate.models import Agent
-
-    torch.manual_seed(3)
-    rig = load_rig()
-    config = TrainConfig(epochs=1, variant="single-state", model=TINY)
-    manifest = export(Agent(TINY, "single-state"), rig, default_codec(rig), config, tmp_path, {}, {})
+def test_single_state_step_takes_the_real_description_in_its_state_row(procedural_dataset, tmp_path):
+    train_mod.train(
+        procedural_dataset,
+        tmp_path / "ss",
+        tiny(variant="single-state", epochs=1),
+        progress=False,
+        eval_every=0,
+    )
+    manifest = export(load_run(tmp_path / "ss"), tmp_path / "m", {})
     step = manifest["models"]["step"]
     assert manifest["posteriorInput"] == "previous-real-description"
-    assert [p["name"] for p in step["layout"]["state"]][:2] == ["objective", "description"]
+    assert [p["name"] for p in step["layout"]["state"]][:3] == ["objective", "condition", "description"]
     assert "description" not in [p["name"] for p in step["layout"]["next"]]
     assert manifest["evaluation"]["parityMaxAbsDiff"] < 1e-4
 
 
 def test_single_dynamics_export_is_refused_clearly(procedural_dataset, tmp_path):
-    trainer = train_mod.train(
+    train_mod.train(
         procedural_dataset, tmp_path / "sd", tiny(variant="single-dynamics", epochs=1), progress=False
     )
-    agent, rig, codec, config, training = train_mod.prepare_from_checkpoint(
-        trainer.state_dict(), tmp_path / "sd"
-    )
+    run = load_run(tmp_path / "sd")
     with pytest.raises(ValueError, match="single-dynamics"):
-        export(agent, rig, codec, config, tmp_path / "m", training, {})
-    assert torch.isfinite(next(agent.parameters())).all()
+        export(run, tmp_path / "m", {})
+    assert not (tmp_path / "m" / "agent.json").exists()
+    assert torch.isfinite(next(run.agent.parameters())).all()
 
 
 def test_report_writes_tables_figures_and_duration_curve(procedural_dataset, tmp_path):
@@ -197,7 +244,7 @@ def test_report_writes_tables_figures_and_duration_curve(procedural_dataset, tmp
         assert (tmp_path / "report" / name).stat().st_size > 0
     text = (tmp_path / "report" / "report.md").read_text()
     assert "Table 3, held-out test set" in text and "rlanimate (both)" in text
-    assert not list((tmp_path / "report").glob("*.tmp*"))
+    assert not [p for p in (tmp_path / "report").iterdir() if ".tmp" in p.name]
     # Two runs of one variant and mode are told apart by their folders.
     other = {**result, "run": str(tmp_path / "other")}
     write_report([result, other], tmp_path / "two", procedural_dataset)

@@ -11,6 +11,7 @@ import { SeededRandom } from '../../src/data/random.ts';
 import { canonicalRig as rig, fkRig } from '../../src/rig/index.ts';
 import { MixamoBinding, canonicalBoneName, createMannequin } from '../../src/three/index.ts';
 import { repoRoot } from './helpers.ts';
+import { loadTiny } from './tinyAgent.ts';
 
 const shared = join(repoRoot, '..', 'shared', 'mixamo', 'characters');
 const requireShared = process.env.RLANIMATE_REQUIRE_SHARED === '1';
@@ -85,6 +86,32 @@ describe('MixamoBinding on the mannequin', () => {
     const q = binding.joints[3].bone.quaternion;
     binding.update(poses.wave);
     expect(binding.joints[3].bone.quaternion).toBe(q);
+  });
+  it('shows an agent’s displayPose: between its last two stepped poses, at 60 Hz', async () => {
+    const pool = await loadTiny();
+    const agent = pool.agents[0];
+    const m = createMannequin(rig);
+    const binding = new MixamoBinding(rig, m);
+    const stepped: Float64Array[] = [];
+    pool.onStep(() => stepped.push(Float64Array.from(agent.pose)));
+    agent.wave({ arm: 'left', exaggeration: 0.8, frames: 40 });
+    for (let k = 0; k < 20; k++) await pool.update(1 / 60); // ten steps, the last just run
+    await pool.update(1 / 60); // half a step on: no step, halfway between the last two
+    binding.update(agent.displayPose);
+    m.updateMatrixWorld(true);
+    const hand = (pose: Float64Array) => {
+      const p = fkRig(rig, pose).positions;
+      const j = rig.index('LeftHand') * 3;
+      return new Vector3(p[j], p[j + 1] + rig.rootHeight, p[j + 2]);
+    };
+    const shown = binding.worldPosition('LeftHand', new Vector3());
+    expect(shown.distanceTo(hand(agent.displayPose))).toBeLessThan(1e-5);
+    const [a, b] = stepped.slice(-2).map(hand);
+    expect(stepped).toHaveLength(10);
+    expect(a.distanceTo(b)).toBeGreaterThan(1e-4);
+    // Near the middle of the hand's move between the two steps.
+    const between = hand(agent.displayPose).distanceTo(a.clone().lerp(b, 0.5));
+    expect(between).toBeLessThan(0.1 * a.distanceTo(b));
   });
   it('refuses a skeleton that is not Mixamo', () => {
     expect(() => new MixamoBinding(rig, new Object3D())).toThrow(

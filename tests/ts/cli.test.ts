@@ -1,10 +1,10 @@
 /** The rlanimate CLI: bad input exits with 2 and one line naming the problem. */
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, writeFileSync } from 'node:fs';
+import { copyFileSync, mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { repoRoot } from './helpers.ts';
+import { loadFixture, repoRoot } from './helpers.ts';
 
 const dir = mkdtempSync(join(tmpdir(), 'rlanimate-cli-'));
 const file = (name: string, content: unknown) => {
@@ -12,6 +12,18 @@ const file = (name: string, content: unknown) => {
   writeFileSync(p, typeof content === 'string' ? content : JSON.stringify(content));
   return p;
 };
+/** The tiny fixture agent, copied with its manifest claiming another rig. */
+function otherRig(): string {
+  const out = mkdtempSync(join(tmpdir(), 'rlanimate-other-rig-'));
+  const from = join(repoRoot, 'tests/fixtures/agent-tiny');
+  for (const f of readdirSync(from)) copyFileSync(join(from, f), join(out, f));
+  const manifest = JSON.parse(readFileSync(join(out, 'agent.json'), 'utf8'));
+  writeFileSync(
+    join(out, 'agent.json'),
+    JSON.stringify({ ...manifest, rigSha256: '0'.repeat(64) }),
+  );
+  return out;
+}
 const cli = (...args: string[]) =>
   spawnSync('node', [join(repoRoot, 'bin/rlanimate.mjs'), ...args], { encoding: 'utf8' });
 
@@ -25,9 +37,28 @@ describe('rlanimate metrics', () => {
     const r = cli('metrics', '--gen', file('g.json', seq(20)), '--ref', file('r.json', seq(20)));
     expect(r.status).toBe(0);
     const out = JSON.parse(r.stdout);
-    expect(Object.keys(out).sort()).toEqual(['jerk', 'score', 'smoothness']);
-    expect([out.score, out.smoothness]).toEqual([100, 100]);
+    expect(Object.keys(out).sort()).toEqual([
+      'jerk',
+      'maxJointStepAt',
+      'maxJointStepM',
+      'meanJointErrorCm',
+      'score',
+      'scoreWithoutPenalty',
+      'smoothness',
+      'torsoPenetrationAt',
+      'torsoPenetrationM',
+    ]);
+    expect([out.score, out.smoothness, out.scoreWithoutPenalty, out.meanJointErrorCm]).toEqual([
+      100, 100, 100, 0,
+    ]);
     expect(out.jerk).toBeCloseTo(0, 6); // a linear trajectory has no jerk
+    expect(out.maxJointStepM).toBeCloseTo(0.01, 9); // every joint moves 1 cm a frame
+    expect(out.maxJointStepAt.frame).toBeGreaterThanOrEqual(1);
+    expect(out.maxJointStepAt.joint).toMatch(
+      /^(Left|Right)(Shoulder|Arm|ForeArm|Hand|HandIndex1)$/,
+    );
+    expect(out.torsoPenetrationM).toBeGreaterThanOrEqual(0);
+    expect(['forearm', 'hand']).toContain(out.torsoPenetrationAt.limb);
   });
   it('adds the pointing error with --target and --arm', () => {
     const r = cli(
@@ -42,6 +73,60 @@ describe('rlanimate metrics', () => {
     );
     expect(r.status).toBe(0);
     expect(JSON.parse(r.stdout).pointingErrorDeg).toBeGreaterThan(0);
+  });
+  const fx = loadFixture('metrics.json');
+  const finger = (fx.finger as any[]).find((c) => c.arm === 'right');
+  it("adds both sequences' wave swings with --arm", () => {
+    const wave = (fx.swings as any[]).find((c) => c.name === 'three swings of 40 degrees');
+    const still = wave.positions.map(() => wave.positions[0]); // the arm hanging throughout
+    const r = cli(
+      'metrics',
+      '--gen',
+      file('wave.json', wave.positions),
+      '--ref',
+      file('still.json', still),
+      '--arm',
+      wave.arm,
+    );
+    expect(r.status).toBe(0);
+    const { gen, ref } = JSON.parse(r.stdout).waveSwings;
+    expect([gen.reversals, gen.raisedFrames]).toEqual([6, 61]);
+    expect(gen.amplitudeDeg).toBeCloseTo(40, 9);
+    expect(ref).toEqual({ reversals: 0, amplitudeDeg: 0, raisedFrames: 0 });
+  });
+  it('adds the finger error with --target and --tips', () => {
+    const x = file('point.json', finger.positions);
+    const target = `--target=${finger.target.join(',')}`;
+    const tips = file('tips.json', finger.tips);
+    const r = cli('metrics', '--gen', x, '--ref', x, '--arm', 'right', target, '--tips', tips);
+    expect(r.status).toBe(0);
+    const out = JSON.parse(r.stdout);
+    expect(out.fingerErrorDeg).toBeCloseTo(finger.known, 9); // 5 degrees off the finger
+    expect(out.pointingErrorDeg).toBeCloseTo(finger.pointingErrorDeg, 9);
+  });
+  it.each([
+    [
+      'tips without a target',
+      () => ['--tips', file('tips.json', finger.tips)],
+      /--tips needs --target/,
+    ],
+    [
+      'tips of the wrong shape',
+      () => ['--target=1,0,1', '--tips', file('bad-tips.json', finger.positions)],
+      /tips: frame 0 must hold 2 fingertips/,
+    ],
+    [
+      'tips of another length',
+      () => ['--target=1,0,1', '--tips', file('short-tips.json', finger.tips.slice(0, 3))],
+      /positions have 48 frames but tips has 3/,
+    ],
+  ])('%s: exit 2 and one line', (_name, args, message) => {
+    const x = file('point.json', finger.positions);
+    const r = cli('metrics', '--gen', x, '--ref', x, '--arm', 'right', ...args());
+    expect(r.status).toBe(2);
+    expect(r.stdout).toBe('');
+    expect(r.stderr.trim().split('\n')).toHaveLength(1);
+    expect(r.stderr).toMatch(message);
   });
   const nan = seq(20);
   nan[4][2][1] = Number.NaN;
@@ -116,18 +201,103 @@ describe('rlanimate dataset, eval and bench', () => {
     );
     // It also draws two contact sheets through Python: seconds alone, far more on a busy machine.
   }, 180_000);
-  it('eval scores every clip, gives means per behaviour, and names the clips it cannot evaluate', () => {
-    const bad = file('bad-clip.json', { format: 'rlanimate-clip', version: 1 });
-    const r = cli('eval', '--models', tiny, '--clips', data, '--clips', bad, '--json');
-    expect(r.status).toBe(0);
+  it('eval --baselines --json portrays every clip of the split, with means per portrayal and behaviour', () => {
+    const r = cli('eval', '--models', tiny, '--clips', data, '--baselines', '--json');
+    expect(r.status, r.stderr).toBe(0);
     const out = JSON.parse(r.stdout);
-    expect(out.clips).toHaveLength(10);
-    expect(Object.keys(out.means).sort()).toEqual(['both', 'point', 'wave']);
-    expect(
-      out.clips.every((c: any) => Number.isFinite(c.score) && Number.isFinite(c.smoothness)),
-    ).toBe(true);
-    expect(out.skipped).toHaveLength(1);
-    expect(out.skipped[0].file).toBe(bad);
+    expect(out.split).toBe('test');
+    expect(out.command).toBe(
+      `npx rlanimate eval --models ${tiny} --clips ${data} --baselines --json`,
+    );
+    expect([out.models, out.clips]).toEqual([tiny, [data]]);
+    // Procedural clips are of no style of the tiny agent: each is also portrayed in a fitted style.
+    expect(out.portrayals).toEqual([
+      'agent',
+      'agent, style fitted to the clip',
+      'nearest training clip',
+      'nearest clip re-aimed',
+      'procedural generator',
+      'first frame held',
+      'best training clip',
+    ]);
+    expect(out.perClip).toHaveLength(10);
+    expect(out.perClip.map((c: any) => c.name).slice(0, 2)).toEqual([
+      'point-left-100',
+      'point-right-101',
+    ]);
+    for (const c of out.perClip) {
+      expect(Object.keys(c.results)).toEqual(out.portrayals);
+      const r = c.results;
+      expect(r['best training clip'].score).toBeGreaterThanOrEqual(
+        r['nearest training clip'].score,
+      );
+      expect(
+        c.type === 'point' ? r.agent.fingerErrorDeg : r.agent.swings.reversals,
+      ).toBeGreaterThanOrEqual(0);
+    }
+    for (const p of out.portrayals)
+      expect(Object.keys(out.means[p])).toEqual(['wave', 'point', 'both']);
+    const point = out.means['nearest training clip'].point;
+    expect(point.clips).toBe(6);
+    expect(point.fingerErrorDegMedian).toBeGreaterThan(0);
+    expect(point.swingReversalsMin).toBeUndefined();
+    expect(out.means['first frame held'].wave.swingReversalsMin).toBe(0); // a held frame never swings
+  }, 120_000);
+  it('eval prints a table per behaviour, then a block per clip', () => {
+    const r = cli('eval', '--models', tiny, '--clips', data, '--split', 'seen');
+    expect(r.status, r.stderr).toBe(0);
+    const lines = r.stdout.trim().split('\n');
+    expect(lines.filter((l) => ['wave', 'point', 'both'].includes(l))).toEqual([
+      'wave',
+      'point',
+      'both',
+    ]);
+    expect(lines[1]).toMatch(/^portrayal\s+clips\s+score\s+no penalty\s+joint cm/);
+    expect(lines.filter((l) => /^(point|wave)-(left|right)-\d{3} {2}/.test(l))).toHaveLength(10);
+    expect(r.stdout).toMatch(/^ {2}agent\s+score\s+-?\d+\.\d\d/m);
+  }, 120_000);
+  it.each([
+    [
+      'a missing dataset',
+      () => ['--clips', join(dir, 'nowhere')],
+      /--clips: .*nowhere does not exist/,
+    ],
+    [
+      'a malformed clip file',
+      () => [
+        '--clips',
+        data,
+        '--clips',
+        file('bad-clip.json', { format: 'rlanimate-clip', version: 1 }),
+      ],
+      /bad-clip\.json: made for another rig/,
+    ],
+    [
+      'a clip file that is not JSON',
+      () => ['--clips', file('broken.json', '{"format": ')],
+      /broken\.json is not valid JSON/,
+    ],
+    [
+      'an unknown split',
+      () => ['--clips', data, '--split', 'held'],
+      /--split must be test, seen, train or all, not 'held'/,
+    ],
+    [
+      'baselines without training clips',
+      () => ['--clips', join(data, 'clips', 'point-left-100.json'), '--baselines'],
+      /--baselines needs the training clips/,
+    ],
+    [
+      'models of another rig',
+      () => ['--clips', data, '--models', otherRig()],
+      /agent\.json: trained for rig 000000000000/,
+    ],
+  ])('eval with %s exits 2 and names it', (_name, args, message) => {
+    const r = cli('eval', '--models', tiny, ...args());
+    expect(r.status).toBe(2);
+    expect(r.stdout).toBe('');
+    expect(r.stderr.trim().split('\n')).toHaveLength(1);
+    expect(r.stderr).toMatch(message);
   });
   it('eval with a model folder that is not one exits 2', () => {
     const r = cli('eval', '--models', dir, '--clips', data);

@@ -1,3 +1,4 @@
+import { spawnSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { existsSync, mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -20,6 +21,7 @@ import {
 import { apexFrame, pointingErrorDeg, toSequence } from '../../src/metrics/index.ts';
 import { mirrorMap, mirrorPose } from '../../src/rig/pose.ts';
 import { fkRig } from '../../src/rig/fk.ts';
+import { repoRoot } from './helpers.ts';
 
 const data = proceduralDataset(rig, 7);
 const positions = (poses: Float64Array[]) =>
@@ -114,6 +116,31 @@ describe('procedural dataset', () => {
       expect(b[k * 3 + 1]).toBeCloseTo(a[j * 3 + 1], 9);
       expect(b[k * 3 + 2]).toBeCloseTo(a[j * 3 + 2], 9);
     }
+  });
+
+  it('every clip names its style, one per gesture for procedural clips', () => {
+    for (const c of [...data.train, ...data.test]) {
+      const style = `procedural-${c.label.type}`;
+      expect([c.provenance.style, c.provenance.styleGroup]).toEqual([style, style]);
+    }
+  });
+
+  it('--keep-flagged is refused for procedural clips, which have no flags', () => {
+    const r = spawnSync(
+      'node',
+      [
+        join(repoRoot, 'bin/rlanimate.mjs'),
+        'dataset',
+        '--source',
+        'procedural',
+        '--out',
+        join(tmpdir(), 'x'),
+        '--keep-flagged',
+      ],
+      { encoding: 'utf8' },
+    );
+    expect(r.status).toBe(2);
+    expect(r.stderr).toMatch(/--keep-flagged applies to imported clips/);
   });
 
   it('a target at the shoulder is refused with a clear message', () => {

@@ -7,17 +7,20 @@ import { AnimationMixer, LoopOnce, Vector3 } from 'three';
 import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { describe, expect, it } from 'vitest';
+import { portrayBatch } from '../../src/agent/batchPortrayer.ts';
+import { directoryReader } from '../../src/agent/nodeReader.ts';
+import { loadModels } from '../../src/agent/sessions.ts';
 import { clipPoses } from '../../src/data/clip.ts';
 import { matchSkeleton, sampleAnimation } from '../../src/import/retarget.ts';
 import { canonicalRig as rig, fkRig } from '../../src/rig/index.ts';
-import { repoRoot } from './helpers.ts';
+import { expectClose, repoRoot } from './helpers.ts';
 
 const dir = mkdtempSync(join(tmpdir(), 'rlanimate-gen-'));
-const models = join(repoRoot, 'tests/fixtures/agent-tiny');
+const modelsDir = join(repoRoot, 'tests/fixtures/agent-tiny');
 const cli = (...args: string[]) =>
   spawnSync(
     'node',
-    [join(repoRoot, 'bin/rlanimate.mjs'), 'generate', '--models', models, ...args],
+    [join(repoRoot, 'bin/rlanimate.mjs'), 'generate', '--models', modelsDir, ...args],
     { encoding: 'utf8' },
   );
 
@@ -83,8 +86,57 @@ describe('rlanimate generate', () => {
       }
     }
   });
+  it('portrays from the rest pose in the named style, the type’s default without --style', async () => {
+    const args = ['--type', 'point', '--target=0.8,0.4,1.5', '--frames', '12'];
+    const run = (...more: string[]) => {
+      const out = join(dir, `s${more.join('')}.json`);
+      const r = cli(...args, ...more, '--out', out);
+      expect(r.status, r.stderr).toBe(0);
+      return {
+        printed: JSON.parse(r.stdout),
+        poses: clipPoses(rig, JSON.parse(readFileSync(out, 'utf8'))),
+      };
+    };
+    const byDefault = run();
+    const named = run('--style', 'tiny-point-b');
+    expect(byDefault.printed.style).toBe('tiny-point-a');
+    expect(named.printed.style).toBe('tiny-point-b');
+    const models = await loadModels(directoryReader(modelsDir), rig);
+    const style = (name: string) => models.manifest.styles.find((s) => s.name === name)!.vector;
+    const gesture = { type: 'point' as const, target: [0.8, 0.4, 1.5], arm: 'left' as const };
+    for (const [got, name] of [
+      [byDefault, 'tiny-point-a'],
+      [named, 'tiny-point-b'],
+    ] as const) {
+      const [want] = await portrayBatch(models, rig, [{ gesture, frames: 12, style: style(name) }]);
+      got.poses.forEach((pose, t) => expectClose(pose, want.poses[t], 2e-7, `${name} @${t}`));
+    }
+    expect(
+      Math.max(...byDefault.poses[6].map((v, k) => Math.abs(v - named.poses[6][k]))),
+    ).toBeGreaterThan(1e-4);
+  });
   it.each([
     [['--type', 'point', '--out', join(dir, 'x.json')], /needs --target/],
+    [
+      [
+        '--type',
+        'point',
+        '--target=0.8,0.4,1.5',
+        '--style',
+        'jaunty',
+        '--out',
+        join(dir, 'x.json'),
+      ],
+      /unknown style 'jaunty'; the styles are tiny-point-a \(point\), tiny-point-b \(point\), tiny-wave \(wave\)/,
+    ],
+    [
+      ['--type', 'wave', '--style', 'tiny-point-a', '--out', join(dir, 'x.json')],
+      /style 'tiny-point-a' is a point style, not a wave style/,
+    ],
+    [
+      ['--type', 'wave', '--frames', '1', '--out', join(dir, 'x.json')],
+      /--frames must be an integer from 2 to 3000, not 1/,
+    ],
     [['--type', 'dance', '--out', join(dir, 'x.json')], /usage/],
     [
       ['--type', 'wave', '--exaggeration', '3', '--out', join(dir, 'x.json')],

@@ -9,17 +9,34 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { proceduralPoint, proceduralWave, drawTarget } from '../../src/data/procedural/generate.ts';
-import { clipPoses, type Clip } from '../../src/data/clip.ts';
+import { clipFingertips, clipPoses, type Clip } from '../../src/data/clip.ts';
 import { SeededRandom } from '../../src/data/random.ts';
-import { clipPositions } from '../../src/eval/evaluateClips.ts';
+import { clipPositions } from '../../src/data/clipPositions.ts';
 import { gestureToGlb } from '../../src/export/gltf.ts';
 import { mirrorClip, reaimClip, rescaleWave } from '../../src/import/augment.ts';
 import { ImportError, checkBinaryFbx, sniffFormat } from '../../src/import/fbxCheck.ts';
 import { fuzzImporter, summarizeFuzz } from '../../src/import/fuzz.ts';
 import { importFile, typeFromFolder } from '../../src/import/importFile.ts';
-import { importBatch } from '../../src/import/importBatch.ts';
+import { importBatch, type BatchResult } from '../../src/import/importBatch.ts';
+import { loadAnimatedFile, silenceLoaderWarnings } from '../../src/import/loadFile.ts';
+import { NEAR_COPY_DEG, motionDistance, motionPrint } from '../../src/import/nearCopies.ts';
+import { mainAnimation, matchSkeleton, sampleAnimation } from '../../src/import/retarget.ts';
+import {
+  WAVE_EXAGGERATION_SCALE,
+  waveExaggeration,
+  waveMeasure,
+} from '../../src/import/waveScale.ts';
+import { importedDataset } from '../../src/import/importedDataset.ts';
+import { fkRig } from '../../src/rig/fk.ts';
+import { blendPoses, foldHips, rotateLocal } from '../../src/rig/pose.ts';
+import { angleBetween } from '../../src/rig/quat.ts';
 import { activeRange, labelMotion, oscillation } from '../../src/import/label.ts';
-import { apexFrame, pointingErrorDeg } from '../../src/metrics/index.ts';
+import {
+  apexFrame,
+  fingerErrorDeg,
+  pointingErrorDeg,
+  toTipSequence,
+} from '../../src/metrics/index.ts';
 import { canonicalRig as rig, type Rig } from '../../src/rig/index.ts';
 import { repoRoot } from './helpers.ts';
 
@@ -121,19 +138,20 @@ describe('import round trip on GLB the project writes', () => {
       const arm = k % 2 ? 'right' : 'left';
       const clip = proceduralPoint(rig, 11, k, arm, drawTarget(rig, rng, arm));
       const x = clipPositions(rig, clip);
-      const label = labelMotion(x);
+      const tips = clipFingertips(rig, clip);
+      const label = labelMotion(x, tips);
       expect([label.motionType, label.arm]).toEqual(['point', arm]);
-      // The labelled target lies on the finger's ray, so the metric's error to it is ~0, and
-      // it agrees in direction with the generator's target.
-      if (clip.label.type === 'point') errors.push(pointingErrorDeg(x, clip.label.target, arm));
-      expect(pointingErrorDeg(x, label.target, arm)).toBeLessThan(0.01);
+      // The labelled target lies on the visible finger's ray, and it agrees in direction with
+      // the generator's target, which the generator aims the wrist to index base line at (on
+      // the canonical hand that line is some 13 degrees off the finger).
+      expect(fingerErrorDeg(x, toTipSequence(tips, 'tips'), label.target, arm)).toBeLessThan(0.01);
+      if (clip.label.type === 'point')
+        errors.push(fingerErrorDeg(x, toTipSequence(tips, 'tips'), clip.label.target, arm));
       const w = proceduralWave(rig, 11, 10 + k, arm, 0.2 + 0.1 * k);
-      expect([
-        labelMotion(clipPositions(rig, w)).motionType,
-        labelMotion(clipPositions(rig, w)).arm,
-      ]).toEqual(['wave', arm]);
+      const wl = labelMotion(clipPositions(rig, w), clipFingertips(rig, w));
+      expect([wl.motionType, wl.arm]).toEqual(['wave', arm]);
     }
-    expect(Math.max(...errors)).toBeLessThan(15);
+    expect(Math.max(...errors)).toBeLessThan(20);
   });
   it('rejects a file without animation and a skeleton without arms, and the batch goes on', async () => {
     const still = new Uint8Array(
@@ -162,13 +180,73 @@ describe('import round trip on GLB the project writes', () => {
   });
 });
 
+/** Every joint's orientation in the root frame is the same before and after folding the hips. */
+function expectWorldOrientationKept(pose: Float64Array): void {
+  const folded = new Float64Array(pose.length);
+  foldHips(rig, pose, folded);
+  expect(Array.from(folded.subarray(0, 4))).toEqual([1, 0, 0, 0]);
+  const before = fkRig(rig, pose).rotations,
+    after = fkRig(rig, folded).rotations;
+  for (const name of ['Spine', 'LeftUpLeg', 'RightUpLeg', 'Head', 'RightHand']) {
+    const j = rig.index(name) * 4;
+    expect(angleBetween(before, j, after, j), name).toBeLessThan(1e-6);
+  }
+}
+
+describe('hips folded into the body', () => {
+  it('keeps the world orientation of Spine and both UpLegs, in place or not', () => {
+    const rng = new SeededRandom(4);
+    const pose = Float64Array.from(rig.neutral);
+    for (let j = 0; j < rig.joints.length; j++) {
+      const v = [rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6)];
+      rotateLocal(pose, j, v);
+    }
+    expect((angleBetween(pose, 0, rig.neutral, 0) * 180) / Math.PI).toBeGreaterThan(10);
+    expectWorldOrientationKept(pose);
+    const inPlace = Float64Array.from(pose);
+    foldHips(rig, inPlace, inPlace);
+    const copy = new Float64Array(pose.length);
+    foldHips(rig, pose, copy);
+    expect(inPlace).toEqual(copy);
+  });
+});
+
+describe('flags on constructed clips', () => {
+  const poses = clipPoses(rig, point);
+  const apex = apexFrame(clipPositions(rig, point), 'left');
+  const codes = async (frames: Float64Array[], type: 'point' | 'wave') =>
+    (
+      await importFile(rig, new Uint8Array(await gestureToGlb(rig, frames, 'x')), 'x.glb', type)
+    ).flags.map((f) => f.code);
+  it('a clean point and wave have none', async () => {
+    expect(await codes(poses, 'point')).toEqual([]);
+    expect(await codes(clipPoses(rig, wave), 'wave')).toEqual([]);
+  });
+  it('one point after another is several gestures', async () => {
+    expect(await codes([...poses, ...poses], 'point')).toEqual(['several-gestures']);
+  });
+  it('a wave cut where the hand is up starts mid-gesture', async () => {
+    const w = clipPoses(rig, wave);
+    const x = clipPositions(rig, wave);
+    // The frame where the right wrist is highest.
+    let top = 0;
+    for (let t = 0; t < x.frames; t++)
+      if (x.data[t * 30 + 8 * 3 + 1] > x.data[top * 30 + 8 * 3 + 1]) top = t;
+    expect(await codes(w.slice(top), 'wave')).toContain('mid-gesture');
+  });
+  it('a point held for 4 s runs too long', async () => {
+    const held = [...poses.slice(0, apex), ...Array(120).fill(poses[apex]), ...poses.slice(apex)];
+    expect(await codes(held, 'point')).toEqual(['too-long']);
+  });
+});
+
 describe('augmentation', () => {
   it('mirroring twice gives the clip back', () => {
     const twice = mirrorClip(rig, mirrorClip(rig, point, 'm'), 'mm');
     expect(twice.label).toEqual(point.label);
     expect(maxJointDistance(point, twice, 0)).toBeLessThan(1e-6);
   });
-  it('re-aims a point within 5 degrees at its own apex frame (median of 40 targets)', () => {
+  it('re-aims the visible finger within 5 degrees at its own apex frame (median of 40 targets)', () => {
     const rng = new SeededRandom(3);
     const apex = apexFrame(clipPositions(rig, point), 'left');
     const errors: number[] = [];
@@ -181,7 +259,9 @@ describe('augmentation', () => {
       });
       const { clip } = reaimClip(rig, point, target, 'r');
       const x = clipPositions(rig, clip);
-      errors.push(pointingErrorDeg(x, target, 'left'));
+      errors.push(
+        fingerErrorDeg(x, toTipSequence(clipFingertips(rig, clip), 'tips'), target, 'left'),
+      );
       shifts.push(Math.abs(apexFrame(x, 'left') - apex));
     }
     const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
@@ -203,22 +283,210 @@ describe.skipIf(!haveShared && !requireShared)('real Mixamo clips (../shared/mix
   const files = ['point', 'wave'].flatMap((d) =>
     haveShared ? readdirSync(join(mixamo, d)).map((f) => join(mixamo, d, f)) : [],
   );
-  it('imports every file in point/ and wave/, with the motion agreeing with the folder on >= 95%', async () => {
-    expect(files.length).toBeGreaterThan(80);
-    const batch = await importBatch(
+  let shared: Promise<BatchResult> | undefined;
+  /** Every file of point/ and wave/ imported once, for the tests that read the whole corpus. */
+  const corpus = () =>
+    (shared ??= importBatch(
       rig,
       files.map((path) => ({ path, bytes: new Uint8Array(readFileSync(path)) })),
-    );
+    ));
+  const byName = (batch: BatchResult, file: string) =>
+    batch.imported.find((c) => c.clip.provenance.source.endsWith(`/${file}`))!;
+  const flaggedAs = (batch: BatchResult, code: string) =>
+    batch.imported
+      .filter((c) => c.flags.some((f) => f.code === code))
+      .map((c) => c.clip.provenance.source.split('/').pop())
+      .sort();
+
+  it('imports every file in point/ and wave/, with the motion agreeing with the folder on >= 95%', async () => {
+    expect(files.length).toBeGreaterThan(80);
+    const batch = await corpus();
     expect(batch.rejected).toEqual([]);
-    const agree = batch.imported.filter((c) => c.flags.length === 0).length;
+    const agree = batch.imported.filter((c) =>
+      c.flags.every((f) => f.code !== 'type-mismatch'),
+    ).length;
     console.log(
       `imported ${batch.imported.length}/${files.length}; motion agrees with folder on ${agree}`,
     );
     expect(agree / files.length).toBeGreaterThanOrEqual(0.95);
-    const waves = batch.imported.map((c) => c.clip.label).filter((l) => l.type === 'wave');
-    expect(Math.min(...waves.map((l) => l.exaggeration))).toBe(0);
-    expect(Math.max(...waves.map((l) => l.exaggeration))).toBe(1);
   }, 180_000);
+
+  it('imported clips have the hips at identity, folded into the body', async () => {
+    const batch = await corpus();
+    for (const c of batch.imported)
+      for (const frame of c.clip.rotations) expect(frame[0], c.clip.name).toEqual([1, 0, 0, 0]);
+    // Mixamo's Pointing Gesture stands turned: its hips turn by 38 degrees in the file.
+    const bytes = new Uint8Array(
+      readFileSync(join(mixamo, 'point', 'pointing-gesture-86c9082b.fbx')),
+    );
+    const file = await loadAnimatedFile(bytes);
+    const match = matchSkeleton(rig, file.root);
+    const quiet = silenceLoaderWarnings();
+    const raw = sampleAnimation(rig, file.root, match, mainAnimation(file.animations, match));
+    quiet.restore();
+    const turn = Math.max(...raw.map((f) => angleBetween(f, 0, rig.neutral, 0)));
+    expect((turn * 180) / Math.PI).toBeGreaterThan(30);
+    for (const pose of raw) expectWorldOrientationKept(pose);
+  }, 180_000);
+
+  it("every pointing clip's own visible finger misses its label target by under 1 degree", async () => {
+    const batch = await corpus();
+    const points = batch.imported.filter((c) => c.clip.label.type === 'point');
+    expect(points.length).toBeGreaterThan(40);
+    const wristLine: number[] = [];
+    for (const c of points) {
+      if (c.clip.label.type !== 'point') continue;
+      const { arm, target } = c.clip.label;
+      const x = clipPositions(rig, c.clip);
+      const miss = fingerErrorDeg(
+        x,
+        toTipSequence(clipFingertips(rig, c.clip), 'tips'),
+        target,
+        arm,
+      );
+      expect(miss, c.clip.name).toBeLessThan(1);
+      wristLine.push(pointingErrorDeg(x, target, arm));
+    }
+    // The wrist to index base line the metrics use is off the finger people see.
+    wristLine.sort((a, b) => a - b);
+    expect(wristLine[Math.floor(wristLine.length / 2)]).toBeGreaterThan(5);
+  }, 180_000);
+
+  it('a wave gets the same exaggeration alone as in the batch, on the recorded fixed scale', async () => {
+    const batch = await corpus();
+    const path = join(mixamo, 'wave', 'waving-3d6306db.fbx');
+    const [alone] = (await importBatch(rig, [{ path, bytes: new Uint8Array(readFileSync(path)) }]))
+      .imported;
+    const inBatch = byName(batch, 'waving-3d6306db.fbx');
+    expect(alone.clip.label).toEqual(inBatch.clip.label);
+    if (alone.clip.label.type !== 'wave') throw new Error('not imported as a wave');
+    const waves = batch.imported.filter((c) => c.clip.label.type === 'wave');
+    for (const c of waves) {
+      if (c.clip.label.type !== 'wave') continue;
+      expect(c.clip.label.exaggerationScale).toEqual(WAVE_EXAGGERATION_SCALE);
+      const m = waveMeasure(clipPositions(rig, c.clip), c.clip.label.arm);
+      expect(waveExaggeration(m, c.clip.label.exaggerationScale)).toBe(c.clip.label.exaggeration);
+    }
+    // The scale spreads the corpus over most of [0, 1].
+    const e = waves.map((c) => (c.clip.label.type === 'wave' ? c.clip.label.exaggeration : NaN));
+    expect(Math.min(...e)).toBeLessThan(0.1);
+    expect(Math.max(...e)).toBeGreaterThan(0.9);
+    // A re-scaled copy is measured on the same scale.
+    const copy = rescaleWave(rig, inBatch.clip, 1.4, 'copy');
+    if (copy.label.type !== 'wave') throw new Error('unreachable');
+    const m = waveMeasure(clipPositions(rig, copy), copy.label.arm);
+    expect(copy.label.exaggeration).toBe(waveExaggeration(m));
+    expect(copy.label.exaggeration).toBeGreaterThan(alone.clip.label.exaggeration);
+  }, 180_000);
+
+  it('flags the files that start mid-gesture, hold several gestures or run too long', async () => {
+    const batch = await corpus();
+    expect(flaggedAs(batch, 'mid-gesture')).toEqual([
+      'wave-dd2e0d62.fbx',
+      'waving-17d400d8.fbx',
+      'waving-256a66b0.fbx',
+      'waving-393c693c.fbx',
+      'waving-47e07ed0.fbx',
+      'waving-6d7fd8a8.fbx',
+      'waving-9e6543f7.fbx',
+      'waving-bye-c432c69f.fbx',
+      'waving-dcfb956e.fbx',
+      'waving-e6ddaaf9.fbx',
+    ]);
+    expect(flaggedAs(batch, 'several-gestures')).toEqual([
+      'angry-point-aede3a62.fbx',
+      'waving-393c693c.fbx',
+    ]);
+    expect(flaggedAs(batch, 'too-long')).toEqual([
+      'pointing-0a6425ae.fbx',
+      'waving-393c693c.fbx',
+      'waving-bye-7b61e34e.fbx',
+    ]);
+    expect(flaggedAs(batch, 'type-mismatch')).toEqual(['wave-dd2e0d62.fbx']);
+    expect(byName(batch, 'angry-point-aede3a62.fbx').flags[0].reason).toMatch(
+      /2 gestures: the right hand leaves its starting pose/,
+    );
+  }, 180_000);
+
+  it('groups near-copies whatever their trim, speed or character, and names each group', async () => {
+    const batch = await corpus();
+    const group = (file: string) => byName(batch, file).clip.provenance.styleGroup;
+    // Waving Gesture on another character, played 1.36 times slower; the Waving of
+    // waving-040b0e79 slowed to 0.76 (waving-5d04bec5).
+    for (const f of ['waving-gesture-de5d87e8.fbx', 'waving-gesture-e3f33d43.fbx'])
+      expect(group(f), f).toBe('waving-gesture-02107aad');
+    expect(group('waving-5d04bec5.fbx')).toBe('waving-040b0e79');
+    // Waving and Pointing at half speed; Pointing mirrored onto the left arm.
+    expect(group('waving-bye-7b61e34e.fbx')).toBe('waving-387e8fab');
+    expect(group('pointing-0a6425ae.fbx')).toBe('pointing-0a6425ae');
+    expect(group('pointing-b3654212.fbx')).toBe('pointing-0a6425ae');
+    expect(group('pointingleftarmfront-bb96688b.fbx')).toBe('pointing-0a6425ae');
+    // Distinct animations stay apart.
+    expect(group('wave-6cb152b7.fbx')).toBe('wave-6cb152b7');
+    expect(group('sitting-and-pointing-f7a48a3b.fbx')).toBe('sitting-and-pointing-f7a48a3b');
+    expect(group('hand-raising-29831664.fbx')).not.toBe(group('waving-040b0e79.fbx'));
+    for (const g of batch.groups) {
+      expect(g.styleGroup).toBe(g.members[0].clip.provenance.style);
+      for (const c of g.members) expect(c.clip.provenance.styleGroup).toBe(g.styleGroup);
+    }
+    expect(byName(batch, 'angry-point-aede3a62.fbx').clip.provenance.style).toBe(
+      'angry-point-aede3a62',
+    );
+  }, 180_000);
+
+  it('a trimmed, time-shifted, slower copy on another body is grouped with its original', async () => {
+    const path = join(mixamo, 'point', 'pointing-b3654212.fbx');
+    const bytes = new Uint8Array(readFileSync(path));
+    const original = await importFile(rig, bytes, path);
+    const poses = clipPoses(rig, original.clip);
+    // 9.5 frames cut at the start, 6 at the end, and played 0.8 times as fast.
+    const shifted = Array.from({ length: Math.floor((poses.length - 16.5) / 0.8) }, (_, k) => {
+      const t = 9.5 + k * 0.8;
+      const out = new Float64Array(poses[0].length);
+      blendPoses(poses[Math.floor(t)], poses[Math.floor(t) + 1], t - Math.floor(t), out);
+      return out;
+    });
+    const offsets = Float64Array.from(rig.offsets, (v, i) =>
+      /Arm|Leg/.test(rig.joints[Math.floor(i / 3)]) ? v * 1.2 : v,
+    );
+    const glb = new Uint8Array(await gestureToGlb({ ...rig, offsets } as Rig, shifted, 'copy'));
+    const other = join(mixamo, 'point', 'sitting-and-pointing-f7a48a3b.fbx');
+    const batch = await importBatch(rig, [
+      { path, bytes },
+      { path: 'point/copy.glb', bytes: glb },
+      { path: other, bytes: new Uint8Array(readFileSync(other)) },
+    ]);
+    expect(batch.imported).toHaveLength(3);
+    const names = batch.groups.map((g) => g.members.map((c) => c.clip.name).sort());
+    expect(names.sort()).toEqual([
+      ['copy', 'pointing-b3654212'],
+      ['sitting-and-pointing-f7a48a3b'],
+    ]);
+    const copy = motionPrint(clipPositions(rig, batch.imported[1].clip));
+    const from = motionPrint(clipPositions(rig, batch.imported[0].clip));
+    expect(motionDistance(from, copy).deg).toBeLessThan(NEAR_COPY_DEG / 2);
+  }, 120_000);
+
+  it('importedDataset: no group of near-copies has members in both training and test', async () => {
+    const batch = await corpus();
+    for (const keepFlagged of [false, true]) {
+      const { data, report } = importedDataset(rig, batch, 1, { keepFlagged });
+      const groupOf = new Map<string, string>();
+      for (const g of batch.groups)
+        for (const c of g.members) groupOf.set(c.clip.provenance.source, g.styleGroup);
+      const groups = (clips: Clip[]) => new Set(clips.map((c) => groupOf.get(c.provenance.source)));
+      const train = groups(data.train);
+      for (const g of groups(data.test)) expect(train.has(g), g).toBe(false);
+      // Every clip names its group, and the names agree with the batch's grouping.
+      for (const c of [...data.train, ...data.test])
+        expect(c.provenance.styleGroup).toBe(groupOf.get(c.provenance.source));
+      const flagged = new Set(report.flagged.map((f) => f.file));
+      const used = [...data.train, ...data.test].filter((c) => flagged.has(c.provenance.source));
+      expect(used.length > 0).toBe(keepFlagged);
+      expect(report.flagged.every((f) => f.kept === keepFlagged)).toBe(true);
+    }
+  }, 180_000);
+
   it('a 50-case fuzz sample of a real FBX: no crash, no case over 5 s, every failure clear', async () => {
     const bytes = new Uint8Array(readFileSync(join(mixamo, 'point', 'pointing-b3654212.fbx')));
     const s = summarizeFuzz(await fuzzImporter(rig, bytes, 50, 7));
@@ -228,7 +496,7 @@ describe.skipIf(!haveShared && !requireShared)('real Mixamo clips (../shared/mix
   }, 120_000);
   it('rlanimate import: exit 1 with each rejection named, only whole clips written', () => {
     const dir = mkdtempSync(join(tmpdir(), 'rlanimate-import-'));
-    const good = join(mixamo, 'wave', 'waving-9e6543f7.fbx');
+    const good = join(mixamo, 'wave', 'waving-gesture-02107aad.fbx');
     const bytes = readFileSync(good);
     const truncated = join(dir, 'truncated.fbx');
     writeFileSync(truncated, bytes.subarray(0, 5000));
@@ -253,14 +521,14 @@ describe.skipIf(!haveShared && !requireShared)('real Mixamo clips (../shared/mix
       out,
     );
     expect(r.status).toBe(1);
-    expect(r.stdout).toMatch(/imported .*waving-9e6543f7\.fbx: wave right/);
+    expect(r.stdout).toMatch(/imported .*waving-gesture-02107aad\.fbx: wave right/);
     expect(r.stdout).toMatch(/rejected .*truncated\.fbx: truncated FBX/);
     expect(r.stdout).toMatch(/rejected .*corrupt\.fbx: corrupt FBX/);
     expect(r.stdout).toMatch(/rejected .*empty\.fbx: the file is empty/);
     expect(r.stdout).toMatch(/rejected .*notes\.fbx: not an FBX or glTF file/);
     expect(r.stdout).toMatch(/rejected .*missing\.fbx: cannot read the file \(ENOENT\)/);
     expect(r.stdout).toMatch(/1 imported \(0 flagged\), 5 rejected/);
-    expect(readdirSync(out).sort()).toEqual(['import-report.json', 'waving-9e6543f7.json']);
+    expect(readdirSync(out).sort()).toEqual(['import-report.json', 'waving-gesture-02107aad.json']);
     const report = JSON.parse(readFileSync(join(out, 'import-report.json'), 'utf8'));
     expect(report.rejected).toHaveLength(5);
   }, 60_000);
@@ -292,10 +560,15 @@ describe.skipIf(!haveShared && !requireShared)('real Mixamo clips (../shared/mix
     const sources = (rels: string[]) => new Set(rels.map((rel) => clip(rel).provenance.source));
     const train = sources(index.train);
     // Held out means held out: no source file of a test clip, nor a copy of its motion, trains.
-    const held = summary.import.duplicates
-      .filter((g: string[]) => g.some((f) => sources(index.test).has(f)))
-      .flat();
+    const held = summary.import.nearCopies
+      .filter((g: { files: string[] }) => g.files.some((f) => sources(index.test).has(f)))
+      .flatMap((g: { files: string[] }) => g.files);
+    expect(held.length).toBeGreaterThan(0);
     for (const f of [...sources(index.test), ...held]) expect(train.has(f), f).toBe(false);
+    // Flagged files are reported with their reasons and left out.
+    const flagged = summary.import.flagged.map((f: { file: string }) => f.file);
+    expect(flagged.length).toBeGreaterThan(10);
+    for (const f of flagged) expect(train.has(f) || sources(index.test).has(f), f).toBe(false);
     expect(index.seen.every((s: string) => index.train.includes(s))).toBe(true);
   }, 180_000);
 });

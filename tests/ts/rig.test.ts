@@ -9,7 +9,7 @@ describe('canonical rig', () => {
     const text = readFileSync(`${repoRoot}/rig/canonical-rig.json`, 'utf8');
     expect(createHash('sha256').update(rigHashInput(text)).digest('hex')).toBe(rig.sha256);
   });
-  it('has the joints of DESIGN.md section 3', () => {
+  it('has the joints of docs/contract.md, "The rig"', () => {
     expect(rig.actionJoints.length).toBe(15);
     expect(rig.descriptionJoints.length).toBe(10);
     expect(rig.effectorJoints.length).toBe(4);

@@ -1,17 +1,20 @@
 /**
  * The shipped agent in public/models/, run in Node through onnxruntime-web over the procedural
- * held-out clips: a regression test against the numbers its manifest records, and the parity
- * vectors its export wrote.
+ * held-out clips: a regression test against the numbers its manifest records, the parity
+ * vectors its export wrote, and the aim correction of its points.
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { AgentPool } from '../../src/agent/index.ts';
+import { AgentPool, loadModels, portrayBatch } from '../../src/agent/index.ts';
 import { directoryReader } from '../../src/agent/nodeReader.ts';
+import { clipPoses, type Clip } from '../../src/data/clip.ts';
 import { proceduralDataset } from '../../src/data/dataset.ts';
 import { evaluateClips, meansByType } from '../../src/eval/evaluateClips.ts';
-import { canonicalRig as rig } from '../../src/rig/index.ts';
+import { fingerErrorDeg } from '../../src/metrics/index.ts';
+import { canonicalRig as rig, type Gesture } from '../../src/rig/index.ts';
 import { repoRoot } from './helpers.ts';
+import { worstParityDiff } from './tinyAgent.ts';
 
 const models = join(repoRoot, 'public/models');
 const manifest = JSON.parse(readFileSync(join(models, 'agent.json'), 'utf8'));
@@ -32,12 +35,7 @@ describe('the shipped agent', () => {
     expect(existsSync(parityFile)).toBe(true);
     const parity = JSON.parse(readFileSync(parityFile, 'utf8'));
     const pool = await AgentPool.load(directoryReader(models), rig);
-    let worst = 0;
-    for (let t = 0; t < parity.steps; t++) {
-      const a = await pool.stepObjectives(parity.objectives[t], parity.noise[t]);
-      for (let k = 0; k < 45; k++) worst = Math.max(worst, Math.abs(a[k] - parity.actions[t][k]));
-    }
-    expect(worst).toBeLessThan(1e-4);
+    expect(await worstParityDiff(pool, parity)).toBeLessThan(1e-4);
   });
 
   it('scores no more than 0.1 below its recorded numbers on the procedural held-out clips, and points no more than 0.5 degrees worse', async () => {
@@ -58,24 +56,41 @@ describe('the shipped agent', () => {
     );
   }, 60_000);
 
-  it('with aim correction, points within 2 degrees at the apex of every held-out point', async () => {
+  it('with aim correction, points the visible finger within 2 degrees at the apex of every held-out point', async () => {
     const clips = proceduralDataset(rig, manifest.training.datasetSeed ?? 1).test.filter(
       (c) => c.label.type === 'point',
     );
+    const loaded = await loadModels(directoryReader(models), rig);
+    const style = loaded.manifest.styles.find(
+      (s) => s.name === loaded.manifest.defaultStyles.point,
+    )!;
     const run = async (aimCorrection: boolean) => {
-      const pool = await AgentPool.load(directoryReader(models), rig, {
-        size: clips.length,
-        aimCorrection,
+      const requests = clips.map((clip) => ({
+        gesture: clipGesture(clip),
+        frames: clip.rotations.length,
+        style: style.vector,
+        startPose: clipPoses(rig, clip)[0],
+      }));
+      const shown = await portrayBatch(loaded, rig, requests, { poses: false, aimCorrection });
+      return shown.map((p, i) => {
+        const l = clips[i].label as { target: number[]; arm: 'left' | 'right' };
+        return fingerErrorDeg(p.positions, p.tips, l.target, l.arm);
       });
-      return (await evaluateClips(pool, rig, clips)).map((r) => r.pointingErrorDeg!);
     };
     const learned = await run(false),
       corrected = await run(true);
     console.log(
-      `apex pointing error (deg), learned: ${learned.map((v) => v.toFixed(1)).join(' ')}; corrected: ${corrected.map((v) => v.toFixed(2)).join(' ')}`,
+      `apex finger error (deg), learned: ${learned.map((v) => v.toFixed(1)).join(' ')}; corrected: ${corrected.map((v) => v.toFixed(2)).join(' ')}`,
     );
     expect(Math.max(...corrected)).toBeLessThan(2);
     // The correction only turns an arm that already points near the target.
     expect(Math.max(...learned)).toBeGreaterThan(Math.max(...corrected));
   }, 60_000);
 });
+
+function clipGesture(clip: Clip): Gesture {
+  const l = clip.label;
+  return l.type === 'point'
+    ? { type: 'point', target: l.target, arm: l.arm }
+    : { type: 'wave', exaggeration: l.exaggeration, arm: l.arm };
+}

@@ -1,5 +1,5 @@
-"""The episode buffer B of Algorithm 1: rollouts (o_t, a_t, d'_t, m_t) and the recurrent state
-each step started from, so a chunk drawn from the middle of an episode starts in context."""
+"""The episode buffer B of Algorithm 1: rollouts (o_t, a_t, d'_t, m_t) with the demonstration
+each imitated, and chunks of them for the updates (line 17)."""
 
 from __future__ import annotations
 
@@ -7,38 +7,38 @@ from dataclasses import dataclass
 
 import torch
 
-from .models import BehaviourState
+from .demonstrations import Demonstration
 
 
 @dataclass
 class Episode:
-    clip: str
-    objective: torch.Tensor  # [F, 6]
-    action: torch.Tensor  # [F, 45] the agent's actions
-    real: torch.Tensor  # [F, 42] d', what the environment answered
-    motion: torch.Tensor  # [F, 45] m, the clip's pose in action space
-    start: BehaviourState  # states before step t, each [F, n]
-    motion_positions: torch.Tensor  # [F, 30] the clip's description-joint positions
+    demo: Demonstration  # o_t, the condition and m_t (with the reference's joints and fingers)
+    action: torch.Tensor  # [F, 45] the agent's actions a_t
+    real: torch.Tensor  # [F, 42] d'_t, what the environment answered
 
     @property
     def frames(self) -> int:
-        return self.objective.shape[0]
+        return self.action.shape[0]
 
 
 @dataclass
 class Chunk:
+    """C chunks of up to L steps, each from step k of its episode, with o_1..o_k for burn-in."""
+
+    style: torch.Tensor  # [C] style rows
+    start: torch.Tensor  # [C, 45] a_{-1}
+    cues: torch.Tensor  # [C, 2]
     objective: torch.Tensor  # [C, L, 6]
-    action: torch.Tensor  # [C, L, 45]
     real: torch.Tensor  # [C, L, 42]
     motion: torch.Tensor  # [C, L, 45]
-    motion_prev: torch.Tensor  # [C, 45] m_{k-1}
-    motion_positions: torch.Tensor  # [C, L, 30]
-    action_prev: torch.Tensor  # [C, 45] a_{k-1}
-    real_prev: torch.Tensor  # [C, 42] d'_{k-1}
-    start: BehaviourState  # [C, n]
-    offset: torch.Tensor  # [C] k, where each chunk starts in its episode
-    prefix_objective: torch.Tensor  # [C, max k, 6] o_1..o_k (zero-padded), for burn-in
-    prefix_motion: torch.Tensor  # [C, max k, 45] m_1..m_k (zero-padded)
+    positions: torch.Tensor  # [C, L, 30]
+    fingers: torch.Tensor  # [C, L, 2, 3]
+    shape: torch.Tensor  # [C, L, 4, 4]
+    gesturing: torch.Tensor  # [C, 2] 1 for the gesturing arm (left, right)
+    mask: torch.Tensor  # [C, L] 1 for a chunk's own steps, 0 for its padding
+    offset: torch.Tensor  # [C] k
+    prefix_objective: torch.Tensor  # [C, max k, 6], zero-padded
+    prefix_motion: torch.Tensor  # [C, max k, 45], zero-padded (the supervised ablation's inputs)
 
 
 class EpisodeBuffer:
@@ -51,51 +51,50 @@ class EpisodeBuffer:
     def __len__(self) -> int:
         return len(self.episodes)
 
-    def sample(
-        self,
-        chunks: int,
-        length: int,
-        generator: torch.Generator,
-        neutral_action: torch.Tensor,
-        neutral_real: torch.Tensor,
-    ) -> Chunk:
-        """C chunks of length L at random episodes and offsets (shorter episodes give their whole
-        length, clipped to the shortest drawn)."""
+    def sample(self, chunks: int, length: int, generator: torch.Generator) -> Chunk:
+        """C chunks at random episodes: each L steps from a random offset, or a whole episode
+        from its first step where it is no longer than L. Shorter chunks are padded with their
+        last step, which `mask` leaves out of the losses."""
         picks = torch.randint(len(self.episodes), (chunks,), generator=generator).tolist()
-        length = min(length, min(self.episodes[i].frames for i in picks))
-        rows = []
-        for i in picks:
-            ep = self.episodes[i]
-            k = int(torch.randint(ep.frames - length + 1, (1,), generator=generator))
-            rows.append((ep, k))
+        episodes = [self.episodes[i] for i in picks]
+        sizes = [min(length, ep.frames) for ep in episodes]
+        offsets = [
+            int(torch.randint(ep.frames - n + 1, (1,), generator=generator))
+            for ep, n in zip(episodes, sizes, strict=True)
+        ]
+        rows = list(zip(episodes, offsets, sizes, strict=True))
+        width = max(sizes)
 
-        def stack(get) -> torch.Tensor:
-            return torch.stack([get(ep, k) for ep, k in rows])
+        def window(get) -> torch.Tensor:
+            out = []
+            for ep, k, n in rows:
+                w = get(ep)[k : k + n]
+                out.append(torch.cat((w, w[-1:].expand(width - n, *w.shape[1:]))))
+            return torch.stack(out)
 
-        def prev(seq: str, neutral: torch.Tensor):
-            return lambda ep, k: getattr(ep, seq)[k - 1] if k > 0 else neutral
+        longest = max(1, max(offsets))
 
-        longest = max(1, max(k for _, k in rows))
-
-        def prefix(seq: str, width: int) -> torch.Tensor:
-            out = torch.zeros(len(rows), longest, width)
-            for i, (ep, k) in enumerate(rows):
-                out[i, :k] = getattr(ep, seq)[:k]
+        def prefix(get, size: int) -> torch.Tensor:
+            out = torch.zeros(len(rows), longest, size)
+            for i, (ep, k, _) in enumerate(rows):
+                out[i, :k] = get(ep)[:k]
             return out
 
         return Chunk(
-            objective=stack(lambda ep, k: ep.objective[k : k + length]),
-            action=stack(lambda ep, k: ep.action[k : k + length]),
-            real=stack(lambda ep, k: ep.real[k : k + length]),
-            motion=stack(lambda ep, k: ep.motion[k : k + length]),
-            motion_prev=stack(prev("motion", neutral_action)),
-            motion_positions=stack(lambda ep, k: ep.motion_positions[k : k + length]),
-            action_prev=stack(prev("action", neutral_action)),
-            real_prev=stack(prev("real", neutral_real)),
-            offset=torch.tensor([k for _, k in rows]),
-            prefix_objective=prefix("objective", 6),
-            prefix_motion=prefix("motion", 45),
-            start=BehaviourState(
-                *(stack(lambda ep, k, n=n: getattr(ep.start, n)[k]) for n in BehaviourState._fields)
-            ),
+            style=torch.tensor([ep.demo.style for ep in episodes]),
+            start=torch.stack([ep.demo.start for ep in episodes]),
+            cues=torch.stack([ep.demo.cues for ep in episodes]),
+            objective=window(lambda ep: ep.demo.objective),
+            real=window(lambda ep: ep.real),
+            motion=window(lambda ep: ep.demo.motion),
+            positions=window(lambda ep: ep.demo.positions),
+            fingers=window(lambda ep: ep.demo.fingers),
+            shape=window(lambda ep: ep.demo.shape),
+            gesturing=torch.tensor(
+                [[ep.demo.arm == "left", ep.demo.arm == "right"] for ep in episodes]
+            ).float(),
+            mask=torch.tensor([[t < n for t in range(width)] for n in sizes]).float(),
+            offset=torch.tensor(offsets),
+            prefix_objective=prefix(lambda ep: ep.demo.objective, 6),
+            prefix_motion=prefix(lambda ep: ep.demo.motion, 45),
         )

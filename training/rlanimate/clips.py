@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import torch
@@ -11,6 +11,7 @@ import torch
 from . import objective, quat
 from .codec import ActionCodec
 from .description import description_from_local, joint_positions
+from .fk import fk
 from .rig import Rig
 
 
@@ -23,6 +24,7 @@ class Clip:
     name: str
     label: dict
     rotations: torch.Tensor  # [F, J, 4] local rotations
+    provenance: dict = field(default_factory=dict)
 
     @property
     def frames(self) -> int:
@@ -31,6 +33,12 @@ class Clip:
     @property
     def type(self) -> str:
         return self.label["type"]
+
+
+def style_group(clip: Clip) -> str:
+    """The style a clip shows: the near-copy group of the source animation it was imported from,
+    shared by its mirrored, re-aimed and re-scaled copies (the clip format's provenance.styleGroup)."""
+    return str(clip.provenance.get("styleGroup") or "default")
 
 
 def load_clip(path: Path, rig: Rig) -> Clip:
@@ -50,7 +58,7 @@ def load_clip(path: Path, rig: Rig) -> Clip:
         raise ClipError(f"{path}: rotations must be [frames][{len(rig.joints)}][4], got {list(rot.shape)}")
     if not torch.isfinite(rot).all():
         raise ClipError(f"{path}: rotations hold NaN or Infinity")
-    return Clip(data.get("name", Path(path).stem), label, quat.normalize(rot))
+    return Clip(data.get("name", Path(path).stem), label, quat.normalize(rot), data.get("provenance") or {})
 
 
 @dataclass(frozen=True)
@@ -100,3 +108,17 @@ def clip_actions(clip: Clip, codec: ActionCodec) -> torch.Tensor:
 def clip_positions(clip: Clip, rig: Rig) -> torch.Tensor:
     """The 10 description joints' positions [F, 10, 3], the reference for the metrics."""
     return joint_positions(description_from_local(clip.rotations, rig))
+
+
+def clip_cues(rig: Rig, clip: Clip, frames: int | None = None) -> torch.Tensor:
+    """The cues [2] beside the clip's objective (objective.py): nearness and tempo."""
+    n = frames or clip.frames
+    if clip.type == "point":
+        return objective.point_cues(rig, clip.label["target"], clip.label["arm"], n)
+    return objective.wave_cues(n)
+
+
+def clip_fingertips(clip: Clip, rig: Rig) -> torch.Tensor:
+    """The index fingertips' positions [F, 2, 3] (left, right) with the clip's own fingers."""
+    tips = [rig.index(f"{side}HandIndex4") for side in ("Left", "Right")]
+    return fk(clip.rotations, rig.offsets, rig.parents).positions[:, tips]

@@ -1,4 +1,4 @@
-"""The 42-dim description d of a pose (the paper's Table 2, DESIGN.md section 3)."""
+"""The 42-dim description d of a pose (the paper's Table 2; docs/contract.md, "Encodings")."""
 
 from __future__ import annotations
 
@@ -7,8 +7,6 @@ import torch
 from . import quat
 from .fk import Pose, fk
 from .rig import Rig
-
-DESCRIPTION_SIZE = 42
 
 
 def description(pose: Pose, rig: Rig) -> torch.Tensor:

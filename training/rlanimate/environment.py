@@ -1,54 +1,70 @@
 """The environment of Algorithm 1: forward kinematics on the canonical rig. An action (45
 numbers in [0, 1]) is decoded to the 15 joints' rotations, and the environment answers with the
-real description d' of the pose it reaches. Differentiable, batched, float32 by default."""
+real description d' of the pose it reaches, and with the visible index fingers (base to tip)
+once the hand shape the runtime shows is applied. Differentiable, batched, float32 by default.
+
+FK runs over the rig cut down to the joints these need (Rig.subset), with the package's own
+fk() and description()."""
 
 from __future__ import annotations
 
 import torch
+import torch.nn.functional as F
 
-from . import quat
 from .codec import ActionCodec
+from .description import description
+from .fk import fk
 from .rig import Rig
+
+SIDES = ("Left", "Right")
 
 
 class FKEnvironment:
     def __init__(self, rig: Rig, codec: ActionCodec, dtype: torch.dtype = torch.float32):
         self.codec = codec
-        # Only the joints the description depends on (and their ancestors) need FK.
-        needed = set(rig.description_joints) | set(rig.effector_joints)
-        for j in list(needed):
-            p = rig.parents[j]
-            while p >= 0:
-                needed.add(p)
-                p = rig.parents[p]
-        self.joints = sorted(needed)
-        where = {j: k for k, j in enumerate(self.joints)}
-        self.parents = [where[rig.parents[j]] if rig.parents[j] >= 0 else -1 for j in self.joints]
-        self.offsets = rig.offsets[self.joints].to(dtype)
-        self.neutral = rig.neutral[self.joints].to(dtype)
-        action_at = {j: k for k, j in enumerate(codec.joints)}
-        self.action_slots = [(where[j], action_at[j]) for j in self.joints if j in action_at]
-        self.description_slots = [where[j] for j in rig.description_joints]
-        self.effector_slots = [where[j] for j in rig.effector_joints]
-        self.effector_axes = rig.effector_axes.to(dtype)
+        tips = [rig.index(f"{side}HandIndex4") for side in SIDES]
+        self.rig, joints = rig.subset(rig.description_joints + rig.effector_joints + tips)
+        at = {j: k for k, j in enumerate(joints)}
+        self.action_slots = [at[j] for j in codec.joints]
+        self.base_slots = [at[rig.index(f"{side}HandIndex1")] for side in SIDES]
+        self.tip_slots = [at[j] for j in tips]
+        # The finger joints between base and tip, whose hand-shape rotations bend the finger.
+        self.finger_joints = [[rig.index(f"{side}HandIndex{k}") for k in (2, 3)] for side in SIDES]
+        self.finger_slots = [at[j] for side in self.finger_joints for j in side]
+        self.offsets = self.rig.offsets.to(dtype)
+        self.neutral = self.rig.neutral.to(dtype)
         self.neutral_action = codec.encode(rig.neutral[codec.joints]).to(dtype)
         self.neutral_description = self.describe(self.neutral_action[None])[0]
 
+    def local(self, action: torch.Tensor, fingers: torch.Tensor | None = None) -> torch.Tensor:
+        """Local rotations [B, J', 4] of the cut-down rig: the decoded action, the finger
+        rotations [B, 4, 4] (left Index2, Index3, right Index2, Index3) where given, neutral
+        elsewhere."""
+        local = self.neutral.expand(action.shape[0], -1, -1).clone()
+        local[:, self.action_slots] = self.codec.decode(action).to(local.dtype)
+        if fingers is not None:
+            local[:, self.finger_slots] = fingers.to(local.dtype)
+        return local
+
     def describe(self, action: torch.Tensor) -> torch.Tensor:
         """Actions [B, 45] -> real descriptions d' [B, 42]."""
-        decoded = self.codec.decode(action)  # [B, 15, 4]
-        local = [self.neutral[k].expand(action.shape[0], 4) for k in range(len(self.joints))]
-        for slot, a in self.action_slots:
-            local[slot] = decoded[:, a]
-        rot: list[torch.Tensor] = []
-        pos: list[torch.Tensor] = []
-        for k, p in enumerate(self.parents):
-            if p < 0:
-                rot.append(local[k])
-                pos.append(torch.zeros_like(local[k][:, :3]))
-            else:
-                rot.append(quat.mul(rot[p], local[k]))
-                pos.append(pos[p] + quat.mul_vec(rot[p], self.offsets[k]))
-        eff = [quat.mul_vec(rot[s], self.effector_axes[e]) for e, s in enumerate(self.effector_slots)]
-        joints = [pos[s] for s in self.description_slots]
-        return torch.cat(eff + joints, -1)
+        return description(fk(self.local(action), self.offsets, self.rig.parents), self.rig)
+
+    def joints_and_fingers(
+        self, action: torch.Tensor, fingers: torch.Tensor | None = None
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """In one FK pass: the metric joints' positions [B, 10, 3] (the description's last 30
+        numbers) and the visible fingers [B, 2, 3]."""
+        pose = fk(self.local(action, fingers), self.offsets, self.rig.parents)
+        p = pose.positions
+        joints = p[:, self.rig.description_joints]
+        return joints, F.normalize(p[:, self.tip_slots] - p[:, self.base_slots], dim=-1)
+
+    def fingertips(self, action: torch.Tensor, fingers: torch.Tensor | None = None) -> torch.Tensor:
+        """The index fingertips' positions [B, 2, 3] (left, right)."""
+        return fk(self.local(action, fingers), self.offsets, self.rig.parents).positions[:, self.tip_slots]
+
+    def fingers(self, action: torch.Tensor, fingers: torch.Tensor | None = None) -> torch.Tensor:
+        """The visible index fingers [B, 2, 3] (left, right): unit vectors from base to tip."""
+        pose = fk(self.local(action, fingers), self.offsets, self.rig.parents)
+        return F.normalize(pose.positions[:, self.tip_slots] - pose.positions[:, self.base_slots], dim=-1)

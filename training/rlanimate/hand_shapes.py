@@ -1,5 +1,5 @@
-"""The hand shapes the runtime blends in (DESIGN.md section 2): the fingers are not in the action,
-so each behaviour's mean finger pose is taken from its training clips (the middle third of each
+"""The hand shapes the runtime blends in (docs/contract.md, "agent.json"): the fingers are not in
+the action, so each behaviour's mean finger pose is taken from its training clips (the middle third of each
 clip, where the gesture is held) and recorded in agent.json. The runtime weights it by the
 gesture's progress t/N: up over the first quarter, down over the last (smoothstep).
 """
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import torch
 
-from .clips import Dataset
+from .clips import Clip
 from .rig import Rig
 
 WINDOW = (1 / 3, 2 / 3)
@@ -31,7 +31,7 @@ def _mean_rotation(q: torch.Tensor, reference: torch.Tensor) -> torch.Tensor:
     return m / m.norm()
 
 
-def hand_shapes(data: Dataset, rig: Rig) -> dict:
+def hand_shapes_of(clips: list[Clip], rig: Rig) -> dict:
     out: dict = {"window": list(WINDOW), "weight": "smoothstep(t/N / 0.25) * smoothstep((1 - t/N) / 0.25)"}
     joints = {arm: finger_joints(rig, side) for arm, side in (("left", "Left"), ("right", "Right"))}
     out["joints"] = {arm: [rig.joints[j] for j in js] for arm, js in joints.items()}
@@ -39,7 +39,7 @@ def hand_shapes(data: Dataset, rig: Rig) -> dict:
         out[kind] = {}
         for arm, js in joints.items():
             frames = []
-            for clip in data.train:
+            for clip in clips:
                 if clip.type != kind or clip.label["arm"] != arm:
                     continue
                 lo, hi = (
@@ -56,3 +56,20 @@ def hand_shapes(data: Dataset, rig: Rig) -> dict:
                 for k, j in enumerate(js)
             ]
     return out
+
+
+def _smoothstep(x: torch.Tensor) -> torch.Tensor:
+    x = x.clamp(0.0, 1.0)
+    return x * x * (3 - 2 * x)
+
+
+def shape_weight(progress: torch.Tensor) -> torch.Tensor:
+    """How much of the shape shows at progress t/N (agent/handShape.ts's handShapeWeight)."""
+    return _smoothstep(progress / 0.25) * _smoothstep((1 - progress) / 0.25)
+
+
+def finger_rotations(shapes: dict, rig: Rig, kind: str, arm: str, joints: list[int]) -> torch.Tensor:
+    """The shape's rotations [len(joints), 4] of the given joints of the gesturing hand."""
+    names = shapes["joints"][arm]
+    rows = shapes[kind][arm]
+    return torch.tensor([rows[names.index(rig.joints[j])] for j in joints], dtype=torch.float64)

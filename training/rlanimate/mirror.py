@@ -78,4 +78,4 @@ class Mirror:
         if clip.type == "point":
             x, y, z = clip.label["target"]
             label["target"] = [-x, y, z]
-        return Clip(clip.name + "-mirror", label, self.rotations(clip.rotations))
+        return Clip(clip.name + "-mirror", label, self.rotations(clip.rotations), dict(clip.provenance))

@@ -12,7 +12,6 @@ from .fk import fk
 from .rig import Rig
 
 Arm = Literal["left", "right"]
-OBJECTIVE_SIZE = 6
 
 
 def shoulder_rest_position(rig: Rig, arm: Arm) -> torch.Tensor:
@@ -69,3 +68,31 @@ def _objective(rig: Rig, kind: str, arm: Arm, attrs: torch.Tensor, frames: int) 
     t = progress(frames)
     head = torch.tensor([rig.type_code[kind], rig.arm_code[arm]], dtype=torch.float64)
     return torch.cat((head.expand(frames, 2), attrs.expand(frames, 3), t[:, None]), dim=-1)
+
+
+# The cues beside the objective (docs/contract.md, "Condition"): how near a pointing target is,
+# which the paper's unit vector drops, and how fast the gesture runs, which the step size of t/N
+# tells only from the second step on.
+NEAR_M = 0.5  # nearness = NEAR_M / distance from the shoulder's rest position
+MAX_NEARNESS = 2.0  # targets nearer than 0.25 m read as 0.25 m
+TEMPO_FRAMES = 90  # tempo = ln(N / TEMPO_FRAMES)
+
+
+def nearness(rig: Rig, target: Sequence[float], arm: Arm) -> float:
+    t = torch.as_tensor(target, dtype=torch.float64)
+    distance = float((t - shoulder_rest_position(rig, arm)).norm())
+    return min(MAX_NEARNESS, NEAR_M / max(distance, 1e-9))
+
+
+def tempo(frames: int) -> float:
+    _check_frames(frames)
+    return math.log(frames / TEMPO_FRAMES)
+
+
+def point_cues(rig: Rig, target: Sequence[float], arm: Arm, frames: int) -> torch.Tensor:
+    point_direction(rig, target, arm)  # the same checks as the objective
+    return torch.tensor([nearness(rig, target, arm), tempo(frames)], dtype=torch.float64)
+
+
+def wave_cues(frames: int) -> torch.Tensor:
+    return torch.tensor([0.0, tempo(frames)], dtype=torch.float64)

@@ -74,3 +74,10 @@ def angle_between(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     """Rotation angle (radians) between unit quaternions a and b, sign-insensitive."""
     d = (a * b).sum(-1).abs().clamp(max=1.0)
     return 2.0 * torch.acos(d)
+
+
+def slerp(a: torch.Tensor, b: torch.Tensor, s: torch.Tensor | float) -> torch.Tensor:
+    """a * exp(s * log(a^-1 b)): a at s = 0, b at s = 1 (rig/pose.ts's blendPoses). `s` is a
+    number or has a's batch shape."""
+    s = torch.as_tensor(s, dtype=a.dtype)
+    return mul(a, exp(s.unsqueeze(-1) * log(mul(inv(a), b))))

@@ -1,4 +1,4 @@
-"""The evaluation report (DESIGN.md section 7): Table 3 for each run on the held-out test set
+"""The evaluation report (docs/contract.md, "Evaluation"): Table 3 for each run on the held-out test set
 and on the seen clips, Figure 4 (score per epoch), and the duration-flexibility curve, written to
 one folder as report.md, metrics.json and PNG figures.
 
@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from pathlib import Path
 
@@ -19,46 +18,50 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .atomic import atomic_write  # noqa: E402
+from .checkpoint import load_run  # noqa: E402
 from .clips import load_dataset  # noqa: E402
-from .environment import FKEnvironment  # noqa: E402
-from .evaluation import evaluate_clips  # noqa: E402
-from .train import CHECKPOINT, load_checkpoint, prepare_from_checkpoint  # noqa: E402
+from .evaluation import Portrayer, evaluate_clips  # noqa: E402
+from .train import training_clips  # noqa: E402
 
 SCALES = [round(s, 2) for s in np.arange(0.4, 1.51, 0.1)]
 THRESHOLD = 98.5
 
 
-def _atomic_text(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
-
-
 def _atomic_figure(fig, path: Path) -> None:
-    tmp = path.with_name(path.stem + ".tmp.png")
-    fig.savefig(tmp, dpi=100)
-    os.replace(tmp, path)
+    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=100))
     plt.close(fig)
 
 
-def evaluate_run(run: Path, data_dir: Path) -> dict:
-    state = load_checkpoint(run / CHECKPOINT)
-    agent, rig, codec, config, training = prepare_from_checkpoint(state, run)
-    dataset = load_dataset(data_dir, rig)
-    env = FKEnvironment(rig, codec)
+def evaluate_run(path: Path, data_dir: Path) -> dict:
+    run = load_run(path)
+    config = run.config
+    dataset = load_dataset(data_dir, run.rig)
+    # Styles and the nearest-objective choice come from the clips the run trained on.
+    training = load_dataset(Path(run.training["data"]), run.rig) if run.training.get("data") else dataset
+    who = Portrayer(
+        run.agent, run.rig, run.codec, run.styles, run.hand_shapes, training_clips(training, config.mode)
+    )
+    recipe = run.training.get("recipe") or {}
     result = {
-        "run": str(run),
+        "run": str(path),
         "variant": config.variant,
         "mode": config.mode,
-        "training": {k: training[k] for k in ("command", "sampleEpisodes", "wallTimeS", "epochs", "source")},
-        "test": evaluate_clips(agent, env, rig, dataset.test, config.mode).means,
-        "seen": evaluate_clips(agent, env, rig, dataset.seen, config.mode).means,
-        "history": state["history"]["scores"],
+        "styleSize": config.model.style_size,
+        "training": {
+            "recipe": recipe.get("file"),
+            "overrides": recipe.get("overrides"),
+            "commit": run.training.get("commit"),
+            **{k: run.training.get(k) for k in ("sampleEpisodes", "wallTimeS", "epochs", "source", "data")},
+        },
+        "test": evaluate_clips(who, dataset.test, config.mode).means,
+        "seen": evaluate_clips(who, dataset.seen, config.mode).means,
+        "history": run.history["scores"],
     }
     # Duration flexibility: smoothness when each held-out objective is portrayed at a scaled length.
     curve = []
     for scale in SCALES:
-        means = evaluate_clips(agent, env, rig, dataset.test, config.mode, scale=scale).means
+        means = evaluate_clips(who, dataset.test, config.mode, scale=scale).means
         curve.append({"scale": scale, **{k: means[k]["smoothness"] for k in means}})
     result["duration"] = curve
     within = [c["scale"] for c in curve if c.get("both", 0) >= THRESHOLD]
@@ -71,7 +74,7 @@ def _row(r: dict, split: str) -> str:
     for kind in ("wave", "point", "both"):
         m = r[split].get(kind)
         cells += [f"{m['score']:.1f}", f"{m['smoothness']:.1f}"] if m else ["–", "–"]
-    err = r[split].get("point", {}).get("pointing_error_deg_median")
+    err = r[split].get("point", {}).get("finger_error_deg_median")
     cells.append("–" if err is None else f"{err:.1f}")
     cells.append(f"{r[split].get('both', {}).get('jerk', float('nan')):.1f}")
     return f"| {r['label']} | " + " | ".join(cells) + " |"
@@ -79,7 +82,7 @@ def _row(r: dict, split: str) -> str:
 
 def _label(results: list[dict]) -> None:
     """Each row's name: variant and mode, with the run's folder where two runs share those."""
-    names = [f"{r['variant']} ({r['mode']})" for r in results]
+    names = [f"{r['variant']}{'' if r['styleSize'] else ' without style'} ({r['mode']})" for r in results]
     for r, name in zip(results, names, strict=True):
         r["label"] = name if names.count(name) == 1 else f"{name[:-1]}, {Path(r['run']).name})"
 
@@ -87,7 +90,7 @@ def _label(results: list[dict]) -> None:
 def write_report(results: list[dict], out: Path, data_dir: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     _label(results)
-    head = "| agent | wave score | wave smooth. | point score | point smooth. | both score | both smooth. | median pointing error (deg) | wrist jerk (m/s³) |\n|---|---|---|---|---|---|---|---|---|"
+    head = "| agent | wave score | wave smooth. | point score | point smooth. | both score | both smooth. | median finger error (deg) | wrist jerk (m/s³) |\n|---|---|---|---|---|---|---|---|---|"
     lines = [f"# RLAnimate evaluation: {data_dir}", "", "## Table 3, held-out test set", "", head]
     lines += [_row(r, "test") for r in results]
     lines += ["", "## Table 3, seen clips (from the training set)", "", head]
@@ -96,11 +99,11 @@ def write_report(results: list[dict], out: Path, data_dir: Path) -> None:
         "",
         "## Training",
         "",
-        "| agent | sample episodes | wall time (s) | command |",
-        "|---|---|---|---|",
+        "| agent | sample episodes | wall time (s) | recipe | overrides | commit |",
+        "|---|---|---|---|---|---|",
     ]
     lines += [
-        f"| {r['label']} | {r['training']['sampleEpisodes']} | {r['training']['wallTimeS']} | `{r['training']['command']}` |"
+        f"| {r['label']} | {r['training']['sampleEpisodes']} | {r['training']['wallTimeS']} | `{r['training']['recipe']}` | {r['training']['overrides'] or '–'} | {str(r['training']['commit'])[:12]} |"
         for r in results
     ]
     lines += ["", "## Duration flexibility (smoothness of held-out portrayals at a scaled length)", ""]
@@ -112,8 +115,8 @@ def write_report(results: list[dict], out: Path, data_dir: Path) -> None:
             else f"- {r['label']}: below {THRESHOLD} at every scale"
         )
     lines += ["", "![Figure 4](figure4.png)", "", "![Duration](duration.png)", ""]
-    _atomic_text(out / "report.md", "\n".join(lines))
-    _atomic_text(out / "metrics.json", json.dumps({"data": str(data_dir), "runs": results}, indent=1) + "\n")
+    atomic_write(out / "report.md", "\n".join(lines))
+    atomic_write(out / "metrics.json", json.dumps({"data": str(data_dir), "runs": results}, indent=1) + "\n")
 
     fig, ax = plt.subplots(figsize=(6, 3.5))
     for r in results:

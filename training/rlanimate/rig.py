@@ -5,7 +5,7 @@ from __future__ import annotations
 import hashlib
 import json
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from pathlib import Path
 
@@ -39,6 +39,34 @@ class Rig:
             return self.joints.index(name)
         except ValueError:
             raise KeyError(f"rig has no joint named {name!r}") from None
+
+    def subset(self, keep: list[int]) -> tuple[Rig, list[int]]:
+        """The rig cut down to the joints `keep` and their ancestors, in rig order, with every
+        index remapped; and the rig index of each of its joints. FK over it gives the same
+        positions for those joints (the others keep their neutral rotation)."""
+        needed: set[int] = set()
+        for j in keep:
+            while j >= 0 and j not in needed:
+                needed.add(j)
+                j = self.parents[j]
+        joints = sorted(needed)
+        at = {j: k for k, j in enumerate(joints)}
+
+        def inside(indices: list[int]) -> list[int]:
+            return [at[j] for j in indices if j in at]
+
+        sub = replace(
+            self,
+            joints=[self.joints[j] for j in joints],
+            parents=[at[self.parents[j]] if self.parents[j] >= 0 else -1 for j in joints],
+            offsets=self.offsets[joints],
+            neutral=self.neutral[joints],
+            action_joints=inside(self.action_joints),
+            description_joints=inside(self.description_joints),
+            effector_joints=inside(self.effector_joints),
+            pointing_arm={k: at[v] for k, v in self.pointing_arm.items() if v in at},
+        )
+        return sub, joints
 
 
 _SHA_LINE = re.compile(rb'\n "sha256": "[0-9a-f]{64}",')

@@ -5,7 +5,7 @@ Proportions: segment lengths as fractions of standing height H from D. A. Winter
 Drillis & Contini 1966), for an adult of H = 1.75 m. Values that table does not give
 (spine split, finger phalanges, eye offsets) are marked `estimate` below.
 
-The rig is normalised (DESIGN.md section 2): every bone's rest rotation is the identity and
+The rig is normalised (docs/contract.md, "The rig"): every bone's rest rotation is the identity and
 every offset is in world axes of a T-pose, metres, Y up, facing +Z, so the character's left
 is +X. The hips are the root and sit at the origin; `rootHeight` places them above the floor.
 

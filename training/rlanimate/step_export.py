@@ -15,14 +15,14 @@ import numpy as np
 import torch
 from torch import nn
 
-from .environment import FKEnvironment
-from .models import ACTION_SIZE, DESCRIPTION_SIZE, OBJECTIVE_SIZE, Agent, BehaviourState
+from .models import Agent, BehaviourState
+from .sizes import ACTION_SIZE, DESCRIPTION_SIZE, OBJECTIVE_SIZE
 
 
 def step_layout(sizes: dict[str, int], posterior: str) -> dict[str, list[dict]]:
     """The named parts of the `state` row and of the `next` row, in order."""
     portrayal = posterior == "portrayal"
-    state = [("objective", OBJECTIVE_SIZE)]
+    state = [("objective", OBJECTIVE_SIZE), ("condition", sizes["condition"])]
     state += [] if portrayal else [("description", DESCRIPTION_SIZE)]
     state += [
         ("action_prev", ACTION_SIZE),
@@ -79,19 +79,19 @@ class PackedStep(nn.Module):
     def __init__(self, agent: Agent, layout: dict[str, list[dict]]):
         super().__init__()
         self.agent = copy.deepcopy(agent)
-        b = self.agent.behaviour
-        if b.f1 is not None:
-            b.f1 = _CellAsGRU(b.f1)
-        b.f2 = _CellAsGRU(b.f2)
+        # f1 is an nn.GRU already (one node); f2's cell is exported as one too.
+        self.agent.behaviour.f2 = _CellAsGRU(self.agent.behaviour.f2)
         self.layout = layout
 
     def forward(self, state: torch.Tensor) -> torch.Tensor:
         x = split_row(state, self.layout["state"])
         portrayal = "description" not in x
-        description = self.agent.portrayal(x["objective"]) if portrayal else x["description"]
+        condition = x["condition"]
+        description = self.agent.portrayal(x["objective"], condition) if portrayal else x["description"]
         step = self.agent.behaviour(
             BehaviourState(x["h_prev"], x["g_prev"], x["z_prev"]),
             x["objective"],
+            condition,
             description,
             x["action_prev"],
             x["noise"],
@@ -99,35 +99,6 @@ class PackedStep(nn.Module):
         parts = (
             *((description,) if portrayal else ()),
             *step.state,
-            self.agent.animation.concentrations(step.state),
+            self.agent.animation.concentrations(step.state, self.agent.start_in(condition)),
         )
         return torch.cat(parts, -1)
-
-
-def onnx_step_rollout(
-    model_dir, vectors: dict, env: FKEnvironment, layout: dict[str, list[dict]]
-) -> np.ndarray:
-    """The parity rollout through step.onnx, packing and unpacking the rows by the layout."""
-    import onnxruntime as ort
-
-    opts = ort.SessionOptions()
-    opts.intra_op_num_threads = 1
-    sess = ort.InferenceSession(str(model_dir / "step.onnx"), opts, providers=["CPUExecutionProvider"])
-    state = np.zeros((1, sum(p["size"] for p in layout["state"])), np.float32)
-    x = split_row(state, layout["state"])  # views into `state`
-    x["action_prev"][:] = env.neutral_action.numpy()
-    if "description" in x:
-        x["description"][:] = env.neutral_description.numpy()
-    out = []
-    for o, noise in zip(vectors["objectives"], vectors["noise"], strict=True):
-        x["objective"][:] = o
-        x["noise"][:] = noise
-        r = split_row(sess.run(None, {"state": state})[0], layout["next"])
-        a = (r["alpha"] / (r["alpha"] + r["beta"])).astype(np.float32)
-        for k in ("h", "g", "z"):
-            x[f"{k}_prev"][:] = r[k]
-        x["action_prev"][:] = a
-        if "description" in x:
-            x["description"][:] = env.describe(torch.from_numpy(a)).numpy()
-        out.append(a[0])
-    return np.stack(out)

@@ -52,12 +52,12 @@ canvas.addEventListener('click', (e) => {
 (window as unknown as { rlanimateEmbed: unknown }).rlanimateEmbed = { agent, binding };
 agent.wave({ arm: 'right', exaggeration: 0.6 }); // RLAnimate
 
-let last = 0;
-renderer.setAnimationLoop(async (now) => {
-  if (now - last >= 1000 / 30) {
-    last = now;
-    await pool.step(); // RLAnimate
-    binding.update(agent.pose); // RLAnimate
-  }
+let last = performance.now();
+renderer.setAnimationLoop((now) => {
+  // The agent steps at 30 Hz whatever the display's rate; the character shows its pose
+  // interpolated between steps. update() may be called again before it resolves.
+  pool.update(Math.max(0, now - last) / 1000).catch((err) => console.error(err)); // RLAnimate
+  last = now;
+  binding.update(agent.displayPose); // RLAnimate
   renderer.render(scene, camera);
 });

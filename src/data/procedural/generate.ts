@@ -88,6 +88,13 @@ function finish(
     name,
     frames,
     { ...label, frames: frames.length },
-    { source: `procedural:${seed}:${index}`, sha256: null, importer: PROCEDURAL_VERSION },
+    {
+      source: `procedural:${seed}:${index}`,
+      sha256: null,
+      importer: PROCEDURAL_VERSION,
+      // One style per gesture: the generator draws its timing and manner from one model each.
+      style: `procedural-${label.type}`,
+      styleGroup: `procedural-${label.type}`,
+    },
   );
 }

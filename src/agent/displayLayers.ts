@@ -1,0 +1,63 @@
+/**
+ * The pose a binding shows, from an action: the start pose's rotations outside the action, the
+ * decoded action joints, then the presentation layers the models never see: the eyes (gaze), the
+ * gesturing hand's fingers (hand shape) and, optionally, the last degrees of a point (aim
+ * correction). The agent pool and the batch portrayer both show poses through this.
+ */
+import { setActionJoints, type ActionCodec } from '../rig/codec.ts';
+import { createPoseBuffers, fkRig, type PoseBuffers } from '../rig/fk.ts';
+import type { Gesture } from '../rig/objective.ts';
+import type { Vec } from '../rig/quat.ts';
+import type { Rig } from '../rig/rig.ts';
+import { AimCorrector } from './aimCorrection.ts';
+import { GazeLayer } from './gaze.ts';
+import { applyHandShape, handShapeWeight, parseHandShapes, type HandShapes } from './handShape.ts';
+import type { AgentManifest } from './manifest.ts';
+
+export class DisplayLayers {
+  private readonly gaze: GazeLayer;
+  private readonly handShapes: HandShapes | null;
+  private readonly aim: AimCorrector | null;
+  private readonly fk: PoseBuffers;
+
+  constructor(
+    private readonly rig: Rig,
+    private readonly codec: ActionCodec,
+    manifest: AgentManifest,
+    aimCorrection: boolean,
+  ) {
+    this.gaze = new GazeLayer(rig);
+    this.handShapes = manifest.handShapes ? parseHandShapes(rig, manifest.handShapes) : null;
+    this.aim = aimCorrection ? new AimCorrector(rig) : null;
+    this.fk = createPoseBuffers(rig.joints.length);
+    const moving = new Set<number>(codec.joints);
+    for (const j of rig.effectorJoints) if (/Eye$/.test(rig.joints[j])) moving.add(j);
+    if (this.handShapes)
+      for (const arm of ['left', 'right'] as const)
+        for (const j of this.handShapes.joints[arm]) moving.add(j);
+    this.movingJoints = Int32Array.from([...moving].sort((a, b) => a - b));
+  }
+
+  /** The joints compose() may set: every other joint holds the stance's rotation. */
+  readonly movingJoints: Int32Array;
+
+  /**
+   * out = `stance` with the action's joints, and the layers of `gesture` at progress p = t/N
+   * (none where gesture is null). Allocates nothing.
+   */
+  compose(
+    stance: Float64Array,
+    action: Vec,
+    gesture: Gesture | null,
+    progress: number,
+    out: Float64Array,
+  ): void {
+    out.set(stance);
+    setActionJoints(this.codec, action, out);
+    if (!gesture) return;
+    const target = gesture.type === 'point' ? gesture.target : null;
+    this.gaze.apply(out, fkRig(this.rig, out, this.fk), target, handShapeWeight(progress));
+    if (this.handShapes) applyHandShape(this.handShapes, gesture.type, gesture.arm, progress, out);
+    if (this.aim && target) this.aim.apply(out, gesture.arm, target);
+  }
+}

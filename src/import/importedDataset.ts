@@ -1,0 +1,198 @@
+/**
+ * The paper's protocol built from imported real clips (docs/contract.md, "Evaluation"): 50
+ * pointing and 50 waving training clips over both arms, a held-out test set of 10 (6 pointing,
+ * 3 per arm; 4 waving, 2 per arm, the corpus's least and most exaggerated) and 10 "seen"
+ * training clips.
+ *
+ * Public Mixamo folders hold the same animation many times over, so the batch's groups of
+ * near-copies (nearCopies.ts) are used whole: in the test set or in training, never both.
+ * Flagged clips (flags.ts) are left out unless `keepFlagged`. Training then takes each
+ * remaining group once per arm (mirroring), and fills up to 50 with re-aimed points (new targets)
+ * and re-scaled waves (exaggerations inside the training range).
+ */
+import { clipFingertips, type Clip } from '../data/clip.ts';
+import { clipPositions } from '../data/clipPositions.ts';
+import type { Dataset } from '../data/dataset.ts';
+import { drawTarget } from '../data/procedural/generate.ts';
+import { SeededRandom } from '../data/random.ts';
+import { apexFrame, fingerErrorDeg, toTipSequence } from '../metrics/index.ts';
+import type { Arm } from '../rig/objective.ts';
+import type { Rig } from '../rig/rig.ts';
+import { mirrorClip, reaimClip, rescaleWave } from './augment.ts';
+import type { ClipFlag } from './flags.ts';
+import type { BatchResult } from './importBatch.ts';
+import type { ImportedClip } from './importFile.ts';
+
+const PER_TYPE = 50;
+/** Re-aimed targets: the procedural hemisphere, from arm's length (IK moves only the upper arm). */
+export const REAIM_RANGES = { azimuth: [-80, 80], elevation: [-30, 60], distance: [1, 3] };
+/** Most a re-aimed clip's visible finger may miss its new target by at the apex, degrees. */
+export const REAIM_MAX_ERROR_DEG = 5;
+
+export interface ImportedDatasetOptions {
+  /** Use flagged clips too (by default they are left out). */
+  keepFlagged?: boolean;
+}
+
+export interface ImportedDatasetReport {
+  /** Distinct motions used, per type. */
+  groups: { point: number; wave: number };
+  /** Every group of near-copies among the imported clips (flagged ones included). */
+  nearCopies: { styleGroup: string; type: 'point' | 'wave'; files: string[] }[];
+  flagged: { file: string; flags: ClipFlag[]; kept: boolean }[];
+  test: string[];
+  augmentation: {
+    mirrored: number;
+    reaimed: number;
+    reaimTries: number;
+    rescaled: number;
+    rescaleTries: number;
+  };
+}
+
+function shuffled<T>(rng: SeededRandom, xs: T[]): T[] {
+  const out = [...xs];
+  for (let i = out.length - 1; i > 0; i--) {
+    const j = rng.int(0, i);
+    [out[i], out[j]] = [out[j], out[i]];
+  }
+  return out;
+}
+
+function onArm(rig: Rig, clip: Clip, arm: Arm, name: string): Clip {
+  return clip.label.arm === arm ? { ...clip, name } : mirrorClip(rig, clip, name);
+}
+
+export function importedDataset(
+  rig: Rig,
+  batch: BatchResult,
+  seed: number,
+  options: ImportedDatasetOptions = {},
+): { data: Dataset; report: ImportedDatasetReport } {
+  const rng = new SeededRandom(seed);
+  const keep = (c: ImportedClip) => c.flags.length === 0 || options.keepFlagged === true;
+  const flagged = batch.imported
+    .filter((c) => c.flags.length)
+    .map((c) => ({ file: c.clip.provenance.source, flags: c.flags, kept: keep(c) }));
+  const byType = (type: 'point' | 'wave') =>
+    batch.groups
+      .filter((g) => g.type === type)
+      .map((g) => g.members.filter(keep))
+      .filter((members) => members.length > 0);
+  const pointGroups = byType('point');
+  const waveGroups = byType('wave');
+  const need = (groups: unknown[], type: string, n: number) => {
+    if (groups.length < n)
+      throw new Error(
+        `only ${groups.length} distinct ${type} motions imported; the protocol needs at least ${n}`,
+      );
+  };
+  need(pointGroups, 'pointing', 7);
+  need(waveGroups, 'waving', 5);
+  const augmentation = { mirrored: 0, reaimed: 0, reaimTries: 0, rescaled: 0, rescaleTries: 0 };
+  const arms: Arm[] = ['left', 'right'];
+  const test: Clip[] = [];
+
+  // Held out: 6 pointing motions (3 per arm) at random, the 4 most extreme waves (2 per arm).
+  const pointOrder = shuffled(rng, pointGroups);
+  const testPoints = pointOrder.slice(0, 6);
+  testPoints.forEach((g, k) =>
+    test.push(onArm(rig, g[0].clip, arms[k % 2], `test-point-${arms[k % 2]}-${g[0].clip.name}`)),
+  );
+  const exaggeration = (g: ImportedClip[]) =>
+    g[0].clip.label.type === 'wave' ? g[0].clip.label.exaggeration : 0;
+  const waveOrder = [...waveGroups].sort((a, b) => exaggeration(a) - exaggeration(b));
+  const n = waveOrder.length;
+  const testWaves: [ImportedClip[], Arm][] = [
+    [waveOrder[0], 'left'],
+    [waveOrder[n - 1], 'left'],
+    [waveOrder[1], 'right'],
+    [waveOrder[n - 2], 'right'],
+  ];
+  for (const [g, arm] of testWaves)
+    test.push(onArm(rig, g[0].clip, arm, `test-wave-${arm}-${g[0].clip.name}`));
+
+  const mirroredPair = (clip: Clip, stem: string): Clip[] =>
+    arms.map((arm) => {
+      if (clip.label.arm !== arm) augmentation.mirrored++;
+      return onArm(rig, clip, arm, `${stem}-${arm}`);
+    });
+
+  // Training pointing: each remaining motion on both arms, then re-aimed copies.
+  const pointBase = pointOrder
+    .slice(6)
+    .flatMap((g) => mirroredPair(g[0].clip, `point-${g[0].clip.name}`));
+  const points = shuffled(rng, pointBase).slice(0, PER_TYPE);
+  for (let k = 0; points.length < PER_TYPE; k++) {
+    // Each copy goes to the arm with fewer clips, so a base that fails to re-aim cannot tip the
+    // balance of arms (the protocol has as many of each).
+    const onLeft = points.filter((c) => c.label.arm === 'left').length;
+    const arm: Arm = onLeft <= points.length - onLeft ? 'left' : 'right';
+    const bases = pointBase.filter((c) => c.label.arm === arm);
+    const base = bases[k % bases.length];
+    const baseApex = apexFrame(clipPositions(rig, base), arm);
+    for (let attempt = 0; attempt < 20; attempt++) {
+      augmentation.reaimTries++;
+      const target = drawTarget(rig, rng, arm, REAIM_RANGES);
+      const { clip } = reaimClip(rig, base, target, `${base.name}-aim${k}`);
+      const x = clipPositions(rig, clip);
+      const ok =
+        Math.abs(apexFrame(x, arm) - baseApex) <= 1 &&
+        fingerErrorDeg(x, toTipSequence(clipFingertips(rig, clip), clip.name), target, arm) <=
+          REAIM_MAX_ERROR_DEG;
+      if (ok) {
+        points.push(clip);
+        augmentation.reaimed++;
+        break;
+      }
+    }
+    if (k > PER_TYPE * 4) throw new Error('re-aiming keeps failing: too few usable pointing clips');
+  }
+
+  // Training waving: the remaining motions on both arms, then re-scaled copies whose
+  // exaggeration stays inside the range of the training originals.
+  const trainWaveGroups = waveOrder.slice(2, n - 2);
+  const waveBase = trainWaveGroups.flatMap((g) =>
+    mirroredPair(g[0].clip, `wave-${g[0].clip.name}`),
+  );
+  const range = [
+    exaggeration(trainWaveGroups[0]),
+    exaggeration(trainWaveGroups[trainWaveGroups.length - 1]),
+  ];
+  const waves = shuffled(rng, waveBase).slice(0, PER_TYPE);
+  for (let k = 0; waves.length < PER_TYPE; k++) {
+    const base = waveBase[k % waveBase.length];
+    for (let attempt = 0; attempt < 20; attempt++) {
+      augmentation.rescaleTries++;
+      const factor = Math.round(rng.uniform(0.5, 1.8) * 100) / 100;
+      const clip = rescaleWave(rig, base, factor, `${base.name}-x${factor}`);
+      const e = clip.label.type === 'wave' ? clip.label.exaggeration : NaN;
+      if (e >= range[0] && e <= range[1]) {
+        waves.push(clip);
+        augmentation.rescaled++;
+        break;
+      }
+    }
+    if (k > PER_TYPE * 4) throw new Error('re-scaling keeps failing: too few usable waving clips');
+  }
+  const train = [...points, ...waves];
+  const seen = [...shuffled(rng, points).slice(0, 5), ...shuffled(rng, waves).slice(0, 5)].map(
+    (c) => c.name,
+  );
+  return {
+    data: { train, test, seen },
+    report: {
+      groups: { point: pointGroups.length, wave: waveGroups.length },
+      nearCopies: batch.groups
+        .filter((g) => g.members.length > 1)
+        .map((g) => ({
+          styleGroup: g.styleGroup,
+          type: g.type,
+          files: g.members.map((c) => c.clip.provenance.source),
+        })),
+      flagged,
+      test: test.map((c) => c.name),
+      augmentation,
+    },
+  };
+}

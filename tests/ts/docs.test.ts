@@ -1,0 +1,135 @@
+/**
+ * docs/embedding.md against the package's types, read by the TypeScript compiler: the page names
+ * every export of src/index.ts ('rlanimate') and src/node.ts ('rlanimate/node'), every call it
+ * shows (`name(` or `x.name(`) is of an export or a member of one, and its complete example
+ * type-checks against the sources as an embedder's file importing 'rlanimate'.
+ */
+import { existsSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import ts from 'typescript';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { repoRoot } from './helpers.ts';
+
+const DOC = 'docs/embedding.md';
+const ENTRIES = { rlanimate: 'src/index.ts', 'rlanimate/node': 'src/node.ts' };
+/** Where the example is compiled from, as if it were a file of the repository (never written). */
+const EXAMPLE_PATH = join(repoRoot, 'tests/ts/embedding-example.ts');
+
+/** The page's code: its fenced blocks (the one tagged `ts example` apart) and inline spans. */
+function codeOf(markdown: string): { example: string | null; other: string[] } {
+  let example: string | null = null;
+  const other: string[] = [];
+  const prose = markdown.replace(/^```([^\n]*)\n([\s\S]*?)^```\s*$/gm, (_, info, body) => {
+    if (String(info).trim() === 'ts example' && example === null) example = body;
+    else other.push(body);
+    return '';
+  });
+  for (const m of prose.matchAll(/`([^`]+)`/g)) other.push(m[1]);
+  return { example, other };
+}
+
+/** Identifiers called in `code`: `name(`, `new Name(` and `x.name(`. */
+function calledNames(code: string): string[] {
+  return [...code.matchAll(/([A-Za-z_$][\w$]*)\s*\(/g)].map((m) => m[1]);
+}
+
+interface Api {
+  exports: Map<string, string>;
+  members: Set<string>;
+  exampleProblems: string[];
+}
+
+/** The exports of both entries, the members of every exported class, interface and namespace. */
+function readApi(example: string): Api {
+  const cfg = ts.getParsedCommandLineOfConfigFile(
+    join(repoRoot, 'tsconfig.json'),
+    {},
+    { ...ts.sys, onUnRecoverableConfigFileDiagnostic: () => {} },
+  )!;
+  const options: ts.CompilerOptions = {
+    ...cfg.options,
+    paths: Object.fromEntries(
+      Object.entries(ENTRIES).map(([name, file]) => [name, [join(repoRoot, file)]]),
+    ),
+  };
+  const host = ts.createCompilerHost(options);
+  const { getSourceFile, fileExists, readFile } = host;
+  host.getSourceFile = (name, language, ...rest) =>
+    name === EXAMPLE_PATH
+      ? ts.createSourceFile(name, example, language)
+      : getSourceFile.call(host, name, language, ...rest);
+  host.fileExists = (name) => name === EXAMPLE_PATH || fileExists.call(host, name);
+  host.readFile = (name) => (name === EXAMPLE_PATH ? example : readFile.call(host, name));
+  const roots = Object.values(ENTRIES).map((f) => join(repoRoot, f));
+  const program = ts.createProgram([...roots, EXAMPLE_PATH], options, host);
+  const checker = program.getTypeChecker();
+
+  const exports = new Map<string, string>();
+  const members = new Set<string>();
+  for (const [entry, file] of Object.entries(ENTRIES)) {
+    const module = checker.getSymbolAtLocation(program.getSourceFile(join(repoRoot, file))!)!;
+    for (const e of checker.getExportsOfModule(module)) {
+      exports.set(e.name, entry);
+      const s = e.flags & ts.SymbolFlags.Alias ? checker.getAliasedSymbol(e) : e;
+      const types: ts.Type[] = [];
+      if (s.flags & (ts.SymbolFlags.Class | ts.SymbolFlags.Interface | ts.SymbolFlags.TypeAlias))
+        types.push(checker.getDeclaredTypeOfSymbol(s));
+      if (s.flags & ts.SymbolFlags.Class && s.valueDeclaration)
+        types.push(checker.getTypeOfSymbolAtLocation(s, s.valueDeclaration)); // statics
+      for (const t of types) for (const p of checker.getPropertiesOfType(t)) members.add(p.name);
+      if (s.flags & ts.SymbolFlags.ValueModule)
+        for (const p of checker.getExportsOfModule(s)) members.add(p.name);
+    }
+  }
+
+  const sf = program.getSourceFile(EXAMPLE_PATH)!;
+  const exampleProblems = [
+    ...program.getSyntacticDiagnostics(sf),
+    ...program.getSemanticDiagnostics(sf),
+  ].map((d) => {
+    const line = d.start === undefined ? '?' : sf.getLineAndCharacterOfPosition(d.start).line + 1;
+    return `example line ${line}: ${ts.flattenDiagnosticMessageText(d.messageText, '\n')}`;
+  });
+  return { exports, members, exampleProblems };
+}
+
+describe(DOC, () => {
+  const text = readFileSync(join(repoRoot, DOC), 'utf8');
+  const { example, other } = codeOf(text);
+  let api: Api;
+  beforeAll(() => {
+    api = readApi(example ?? '');
+  }, 120_000);
+
+  it('has a complete example: the default agent, a Mixamo character, click-to-point', () => {
+    expect(example, 'a ```ts example block').not.toBeNull();
+    expect(example).toMatch(/from 'rlanimate'/);
+    expect(example).toMatch(/AgentPool\.load\(urlReader\('\/models\/'\)/);
+    expect(existsSync(join(repoRoot, 'public/models/agent.json'))).toBe(true); // served at /models/
+    expect(example).toMatch(/new MixamoBinding\(/);
+    expect(example).toMatch(/addEventListener\('click'/);
+    expect(example).toMatch(/\.point\(/);
+    expect(example).toMatch(/renderer\.render\(scene, camera\)/);
+  });
+
+  it('type-checks its example against the sources', () => {
+    expect(api.exampleProblems).toEqual([]);
+  });
+
+  it('names every export of rlanimate and rlanimate/node', () => {
+    expect(api.exports.size).toBeGreaterThan(20);
+    const code = other.join('\n');
+    const unnamed = [...api.exports]
+      .filter(
+        ([name]) => !new RegExp(`(^|[^\\w$])${name.replace(/\$/g, '\\$')}($|[^\\w$])`).test(code),
+      )
+      .map(([name, entry]) => `${name} (${entry})`);
+    expect(unnamed).toEqual([]);
+  });
+
+  it('shows only calls of exports and of their members', () => {
+    const known = (name: string) => api.exports.has(name) || api.members.has(name);
+    const unknown = [...new Set(other.flatMap(calledNames))].filter((n) => !known(n));
+    expect(unknown).toEqual([]);
+  });
+});

@@ -1,0 +1,82 @@
+"""The model card, README.md beside the models: how they were made and what they score, every
+number read from agent.json (whose `evaluation` holds the outputs of `rlanimate eval --json`)."""
+
+from __future__ import annotations
+
+METRICS = (
+    ("score", "score", "{:.2f}"),
+    ("scoreWithoutPenalty", "score w/o penalty", "{:.2f}"),
+    ("meanJointErrorCm", "joint error (cm)", "{:.1f}"),
+    ("smoothness", "smoothness", "{:.2f}"),
+    ("fingerErrorDegMedian", "median finger error (°)", "{:.1f}"),
+    ("maxJointStepM", "largest step (m)", "{:.3f}"),
+    ("torsoPenetrationM", "penetration (cm)", "{:.1f}"),
+    ("swingReversalsMin", "fewest swing reversals", "{:.0f}"),
+)
+
+
+def _cell(row: dict | None, key: str, fmt: str) -> str:
+    if not row or row.get(key) is None:
+        return "–"
+    value = row[key] * 100 if key == "torsoPenetrationM" else row[key]
+    return fmt.format(value)
+
+
+def eval_tables(evaluation: dict) -> list[str]:
+    lines: list[str] = []
+    for split in ("test", "seen"):
+        result = evaluation.get(split)
+        if not result or "means" not in result:
+            continue
+        lines += [
+            f"## {split} clips (`{result.get('command', '')}`)",
+            "",
+            "| portrayal | behaviour | clips | " + " | ".join(m[1] for m in METRICS) + " |",
+            "|---|---|---|" + "---|" * len(METRICS),
+        ]
+        for who, by_kind in result["means"].items():
+            for kind in ("wave", "point", "both"):
+                row = by_kind.get(kind)
+                if row:
+                    cells = " | ".join(_cell(row, key, fmt) for key, _, fmt in METRICS)
+                    lines.append(f"| {who} | {kind} | {row.get('clips', '')} | {cells} |")
+        lines.append("")
+    return lines
+
+
+def model_card(m: dict) -> str:
+    t = m["training"]
+    if not t.get("data"):
+        return "\n".join(
+            [
+                "# RLAnimate agent (test fixture)",
+                "",
+                f"{t.get('note', 'Not trained')}: written by `{t.get('command')}`, variant `{m['variant']}`, "
+                f"rig `{m['rigSha256'][:12]}`, {len(m.get('styles', []))} styles. Its numbers mean nothing; "
+                f"its parity vectors (`parity.json`, onnxruntime against torch within "
+                f"{m['evaluation'].get('parityMaxAbsDiff'):.1e}) are what the runtime tests replay.",
+                "",
+            ]
+        )
+    recipe = t.get("recipe") or {}
+    source = t.get("source")
+    lines = [
+        "# RLAnimate agent",
+        "",
+        "Written by `python -m rlanimate.export`; every number below comes from `agent.json`.",
+        "",
+        f"- variant `{m['variant']}`, mode `{m['mode']}`, rig `{m['rigSha256'][:12]}`",
+        f"- dataset: `{t.get('data')}` (source: {source}, dataset seed {t.get('datasetSeed')}), "
+        f"built by `npx rlanimate dataset --source {source} --out {t.get('data')} --seed {t.get('datasetSeed')}`",
+        f"- training: `python -m rlanimate.train --data {t.get('data')} --out {t.get('run')} --recipe {recipe.get('file', '?')}`"
+        f" (overrides: {recipe.get('overrides') or 'none'}); commit {str(t.get('commit'))[:12]}; seed {t.get('seed')}; "
+        f"{t.get('epochs')} epochs; {t.get('sampleEpisodes')} sample episodes; {t.get('wallTimeS')} s of training wall time",
+        f"- ONNX parity (onnxruntime vs torch, 100 steps, the three files and the fused `step.onnx`): "
+        f"max abs diff {m['evaluation'].get('parityMaxAbsDiff'):.2e}",
+        f"- styles: {len(m.get('styles', []))} from the training clips (defaults: "
+        + ", ".join(f"{k} `{v}`" for k, v in m.get("defaultStyles", {}).items())
+        + "); rest pose: the training clips' most central first frame; hand shapes: the training clips' mean finger poses",
+        "",
+    ]
+    lines += eval_tables(m["evaluation"])
+    return "\n".join(lines)
