@@ -34,7 +34,8 @@ SIZES = {
 class TrainConfig:
     variant: str = "rlanimate"
     mode: str = "both"
-    epochs: int = 100  # one episode per behaviour per epoch: 200 sample episodes for both
+    epochs: int = 100
+    draws: int = 1  # sample episodes per behaviour per epoch (the paper's: 1, 200 in 100 epochs)
     updates_per_epoch: int = 60  # T
     chunks: int = 16  # C
     chunk_length: int = 40  # L
@@ -82,7 +83,7 @@ class TrainConfig:
         lo, hi = self.resample_range
         if not 0.1 <= lo <= hi <= 4.0:
             raise ValueError(f"resample_range must be 0.1 <= lo <= hi <= 4, not {self.resample_range}")
-        for f in ("epochs", "updates_per_epoch", "chunks", "chunk_length"):
+        for f in ("epochs", "draws", "updates_per_epoch", "chunks", "chunk_length"):
             if getattr(self, f) < 1:
                 raise ValueError(f"{f} must be at least 1, not {getattr(self, f)}")
 

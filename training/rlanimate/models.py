@@ -197,30 +197,35 @@ class BetaParams(NamedTuple):
 
 
 class AnimationModel(nn.Module):
-    """p(a | h, b, s): a Beta per action component, centred on the start pose s.
+    """p(a | h, b, s): a Beta per action component, about the start pose s.
 
-    The mean is sigmoid(logit(s) + delta(h, g, z)) and the concentration KAPPA_MIN +
-    softplus(k(h, g, z)); alpha = mean * kappa, beta = (1 - mean) * kappa. A gesture is then
-    a departure from the stance and a return to it: the pose the character stands in is where
-    the output starts, not something the network must learn to reproduce (the paper's head,
-    alpha and beta = softplus(.) + 1, starts each gesture far from any given stance)."""
+    The mean is sigmoid(gate * logit(s) + delta), with gate = sigmoid(q) and delta, q and k the
+    network's outputs, and the concentration KAPPA_MIN + softplus(k); alpha = mean * kappa,
+    beta = (1 - mean) * kappa. Where the gate is open the output holds the stance the character
+    stands in, so a gesture leaves from it and returns to it without the network having to
+    reproduce it; where it closes (the stroke, the hold) the pose is the network's own, whatever
+    the stance (the paper's head, alpha and beta = softplus(.) + 1, is the gate always closed)."""
 
-    KAPPA_MIN = 20.0  # with the codec's margins the mean stays in [0.05, 0.95], so alpha, beta >= 1
+    KAPPA_MIN = 20.0  # keeps alpha and beta above 1 for means within about [0.05, 0.95]
     EDGE = 0.01  # the start's action is clamped to [EDGE, 1 - EDGE] before its logit
 
     def __init__(self, config: ModelConfig, single_dynamics: bool = False):
         super().__init__()
         task = 0 if single_dynamics else config.task_size
         self.net = mlp(
-            task + config.behaviour_size + config.stochastic_size, config.hidden_size, 2 * ACTION_SIZE
+            task + config.behaviour_size + config.stochastic_size, config.hidden_size, 3 * ACTION_SIZE
         )
 
     def concentrations(self, state: BehaviourState, start: torch.Tensor) -> torch.Tensor:
         """alpha then beta, side by side [.., 2A]: one tensor, so an exported graph needs no split."""
         raw = self.net(torch.cat(state, -1))
-        delta, k = raw[..., :ACTION_SIZE], raw[..., ACTION_SIZE:]
+        delta, k, q = (
+            raw[..., :ACTION_SIZE],
+            raw[..., ACTION_SIZE : 2 * ACTION_SIZE],
+            raw[..., 2 * ACTION_SIZE :],
+        )
         s = start.clamp(self.EDGE, 1 - self.EDGE)
-        mean = torch.sigmoid(torch.log(s) - torch.log1p(-s) + delta)
+        mean = torch.sigmoid(torch.sigmoid(q) * (torch.log(s) - torch.log1p(-s)) + delta)
         kappa = self.KAPPA_MIN + F.softplus(k)
         return torch.cat((mean * kappa, (1 - mean) * kappa), -1)
 

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import torch
 
+from . import quat
 from .buffer import Episode
 from .clips import Clip, style_group
 from .codec import ActionCodec, fitted_codec
@@ -73,13 +74,24 @@ class Practice:
         if kind == "point" and self._uniform() < c.reaim_probability:
             clip = self._reaimed(clip)
         if self._uniform() < c.restart_probability:
-            k = int(torch.randint(len(self.stances), (1,), generator=self.generator))
-            clip = restarted(clip, self.rig, self.stances[k], clip.name + f"-from{k}")
+            clip = restarted(clip, self.rig, self._stance(), clip.name + "-restart")
         if self._uniform() < c.resample_probability:
             lo, hi = c.resample_range
             frames = max(12, round(clip.frames * (lo + (hi - lo) * self._uniform())))
             clip = resampled(clip, frames, clip.name + f"-n{frames}")
         return Draw(clip, self.demonstration(clip))
+
+    def _stance(self) -> torch.Tensor:
+        """A stance [J, 4] to begin from: between two training clips' first frames, or past
+        them by up to half their difference (per joint slerp), so stances the clips do not hold
+        are met in training too."""
+        a, b = torch.randint(len(self.stances), (2,), generator=self.generator).tolist()
+        u = -0.5 + 2.0 * self._uniform()
+        return quat.normalize(
+            quat.slerp(
+                self.stances[a], self.stances[b], torch.full(self.stances.shape[1:2], u, dtype=torch.float64)
+            )
+        )
 
     def _reaimed(self, clip: Clip) -> Clip:
         """The clip pointing at a target drawn anywhere a person could point (reaim.py); the

@@ -78,32 +78,45 @@ class Trainer:
 
     # -- lines 4-15: collect ---------------------------------------------------------------
     @torch.no_grad()
-    def rollout(self, draw: Draw) -> Episode:
-        demo, agent, env = draw.demo, self.agent, self.env
+    def rollout(self, draws: list[Draw]) -> list[Episode]:
+        """Rolls the agent out on several demonstrations at once (shorter ones padded with their
+        last objective), each from its own start pose."""
         if self.config.variant == "single-state":
-            return self._rollout_feeding_back(demo)
+            return [self._rollout_feeding_back(d.demo) for d in draws]
+        agent, env = self.agent, self.env
         behaviour = agent.behaviour
-        frames = demo.frames
-        condition = agent.condition(torch.tensor([demo.style]), demo.start[None], demo.cues[None])
+        demos = [d.demo for d in draws]
+        frames = max(d.frames for d in demos)
+        condition = agent.condition(
+            torch.tensor([d.style for d in demos]),
+            torch.stack([d.start for d in demos]),
+            torch.stack([d.cues for d in demos]),
+        )
         conditions = condition[:, None].expand(-1, frames, -1)
-        objective = demo.objective[None]
-        # x_t and d_t depend on o_t and c alone, h_t on x_t alone: computed for the whole episode.
+        objective = torch.stack(
+            [torch.cat((d.objective, d.objective[-1:].expand(frames - d.frames, -1))) for d in demos]
+        )
+        # x_t and d_t depend on o_t and c alone, h_t on x_t alone: computed for whole episodes.
         x = step_input(objective, conditions, self.config.model.style_size)
         portrayed = agent.portrayal(objective, conditions)
-        state = behaviour.initial_state(1)
+        state = behaviour.initial_state(len(demos))
         hs = None if behaviour.f1 is None else behaviour.f1.sequence(x, state.h)
         start = agent.start_in(condition)
-        a = demo.start[None]
+        a = start
         actions = []
         for t in range(frames):
-            noise = torch.randn(1, self.config.model.stochastic_size, generator=self.generator)
+            noise = torch.randn(len(demos), self.config.model.stochastic_size, generator=self.generator)
             h = state.h if hs is None else hs[:, t]
             g, _, z = behaviour.dynamics(h, x[:, t], state, portrayed[:, t], a, noise)
             state = BehaviourState(h, g, z)
             a = agent.animation(state, start).mean
-            actions.append(a[0])
-        action = torch.stack(actions)
-        return Episode(demo, action, env.describe(action))
+            actions.append(a)
+        action = torch.stack(actions, 1)
+        out = []
+        for i, d in enumerate(demos):
+            mine = action[i, : d.frames]
+            out.append(Episode(d, mine, env.describe(mine)))
+        return out
 
     def _rollout_feeding_back(self, demo) -> Episode:
         """The single-state ablation's rollout: each step reads the real description of the last."""
@@ -123,9 +136,8 @@ class Trainer:
 
     def collect(self) -> None:
         kinds = ["point", "wave"] if self.config.mode == "both" else [self.config.mode]
-        for kind in kinds:
-            draw = self.practice.draw(kind)
-            episode = self.rollout(draw)
+        draws = [self.practice.draw(kind) for kind in kinds for _ in range(self.config.draws)]
+        for draw, episode in zip(draws, self.rollout(draws), strict=True):
             self.buffer.add(episode)
             if self.config.mirror:
                 self.buffer.add(self.practice.mirrored(draw, episode))
