@@ -18,18 +18,23 @@
  * - too-long: more than MAX_ACTIVE_S of motion after trimming rest. Three files run longer:
  *   pointing-0a6425ae (5.2 s), waving-bye-7b61e34e (7.3 s) and waving-393c693c (9.4 s); the
  *   next longest last 4.7 s.
+ * - no-swing: a wave whose raised forearm swings side to side fewer than twice (fewer than
+ *   WAVE_MIN_REVERSALS turns of 8 degrees or more, the metrics' waveSwings), which a viewer does
+ *   not see as waving. On ../shared/mixamo the Waving clips turn 4 to 8 times; the Hand Raising
+ *   clips (31 degrees) and the Standing Greetings (19 degrees) turn 3 times, Wave (6cb152b7) 3,
+ *   the half-second Waving Gestures 1 or 2;
  * - finger-curled: a point whose index finger is not extended at the hold, so its finger shows
  *   no direction to label: the finger (index base to tip) bends more than MAX_FINGER_BEND_DEG
  *   from the hand's line (wrist to index base). Extended fingers bend 10 to 46 degrees (the angry
  *   points most); pointing-7e219a4c, -c7af743e and -ec38d1f2 close the hand in a fist (137 to
  *   145 degrees).
  */
-import type { PositionSequence, TipSequence } from '../metrics/index.ts';
+import { waveSwings, type PositionSequence, type TipSequence } from '../metrics/index.ts';
 import type { Arm, GestureType } from '../rig/objective.ts';
 import type { MotionLabel } from './label.ts';
 
 export type FlagCode =
-  'type-mismatch' | 'mid-gesture' | 'several-gestures' | 'too-long' | 'finger-curled';
+  'type-mismatch' | 'mid-gesture' | 'several-gestures' | 'too-long' | 'no-swing' | 'finger-curled';
 
 export interface ClipFlag {
   code: FlagCode;
@@ -45,6 +50,8 @@ export const GESTURE_MIN_REACH = 0.5;
 export const GESTURE_RETURN = 0.2;
 export const MAX_ACTIVE_S = 5;
 export const MAX_FINGER_BEND_DEG = 90;
+/** Reversals of the raised forearm that make a wave: twice side to side and back. */
+export const WAVE_MIN_REVERSALS = 4;
 
 const SIDE = { left: 0, right: 5 } as const;
 const SHOULDER = 1,
@@ -139,6 +146,14 @@ export function motionFlags(
       code: 'several-gestures',
       reason: `${n} gestures: the ${arm} hand leaves its starting pose, comes back to it and leaves again`,
     });
+  if (type === 'wave') {
+    const swings = waveSwings(x, motion.arm);
+    if (swings.reversals < WAVE_MIN_REVERSALS)
+      flags.push({
+        code: 'no-swing',
+        reason: `the raised ${motion.arm} forearm swings side to side ${swings.reversals} times (at least ${WAVE_MIN_REVERSALS} make a wave)`,
+      });
+  }
   if (type === 'point') {
     const bend = fingerBendDeg(x, tips, motion.apexFrame, motion.arm);
     if (bend > MAX_FINGER_BEND_DEG)

@@ -15,11 +15,11 @@ import { clipPositions } from '../data/clipPositions.ts';
 import type { Dataset } from '../data/dataset.ts';
 import { drawTarget } from '../data/procedural/generate.ts';
 import { SeededRandom } from '../data/random.ts';
-import { apexFrame, fingerErrorDeg, toTipSequence } from '../metrics/index.ts';
+import { apexFrame, fingerErrorDeg, toTipSequence, waveSwings } from '../metrics/index.ts';
 import type { Arm } from '../rig/objective.ts';
 import type { Rig } from '../rig/rig.ts';
 import { mirrorClip, reaimClip, rescaleWave } from './augment.ts';
-import type { ClipFlag } from './flags.ts';
+import { WAVE_MIN_REVERSALS, type ClipFlag } from './flags.ts';
 import type { BatchResult } from './importBatch.ts';
 import type { ImportedClip } from './importFile.ts';
 
@@ -167,7 +167,9 @@ export function importedDataset(
       const factor = Math.round(rng.uniform(0.5, 1.8) * 100) / 100;
       const clip = rescaleWave(rig, base, factor, `${base.name}-x${factor}`);
       const e = clip.label.type === 'wave' ? clip.label.exaggeration : NaN;
-      if (e >= range[0] && e <= range[1]) {
+      // A copy must still be a wave: a large factor can carry the forearm out of its raise.
+      const swings = waveSwings(clipPositions(rig, clip), clip.label.arm).reversals;
+      if (e >= range[0] && e <= range[1] && swings >= WAVE_MIN_REVERSALS) {
         waves.push(clip);
         augmentation.rescaled++;
         break;

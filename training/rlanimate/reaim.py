@@ -128,13 +128,14 @@ def reaimed(rig: Rig, clip: Clip, target: torch.Tensor, name: str) -> Clip | Non
 
 
 def draw_target(rig: Rig, arm: str, generator: torch.Generator) -> torch.Tensor:
-    """A target a person could point at with `arm`: azimuth -80..80 degrees (outwards on the
-    arm's side), elevation -30..60, 0.4..3 m from the shoulder's rest position."""
+    """A target a person could point at with `arm`: azimuth -80..80 degrees, elevation -30..60,
+    0.4..3 m from the shoulder's rest position, the distance log-uniform (a quarter of the
+    targets nearer than 0.7 m, where the elbow must bend: the clips hold none)."""
     from .objective import shoulder_rest_position
 
     u = torch.rand(3, generator=generator, dtype=torch.float64)
     az = math.radians(-80 + 160 * float(u[0]))
     el = math.radians(-30 + 90 * float(u[1]))
-    r = 0.4 + 2.6 * float(u[2])
+    r = 0.4 * (3.0 / 0.4) ** float(u[2])
     s = shoulder_rest_position(rig, arm)
     return s + r * torch.tensor([math.sin(az) * math.cos(el), math.sin(el), math.cos(az) * math.cos(el)])
