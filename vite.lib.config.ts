@@ -3,10 +3,27 @@
  * onnxruntime-web left to the application (peer dependencies). Types: tsconfig.lib.json.
  * Run: npm run build:lib
  */
-import { defineConfig } from 'vite';
+import { defineConfig, type Plugin } from 'vite';
+
+/**
+ * The default agent's `new URL(..., import.meta.url)`s (src/agent/defaultModels.ts) carry
+ * `@vite-ignore`, so this build leaves them as they are instead of inlining the models; the
+ * marker is blanked out of the output (same length: the source map still fits), so the
+ * application's bundler does copy the files.
+ */
+const unmarkModelUrls: Plugin = {
+  name: 'rlanimate:unmark-model-urls',
+  renderChunk(code) {
+    const marker = /\/\*\s*@vite-ignore\s*\*\//g;
+    return marker.test(code)
+      ? { code: code.replace(marker, (m) => ' '.repeat(m.length)), map: null }
+      : null;
+  },
+};
 
 export default defineConfig({
   publicDir: false,
+  plugins: [unmarkModelUrls],
   build: {
     outDir: 'dist/lib',
     emptyOutDir: false, // the types are written beside it
@@ -16,6 +33,6 @@ export default defineConfig({
       entry: { rlanimate: 'src/index.ts', node: 'src/node.ts' },
       formats: ['es'],
     },
-    rollupOptions: { external: [/^three($|\/)/, 'onnxruntime-web', /^node:/] },
+    rollupOptions: { external: [/^three($|\/)/, /^onnxruntime-web($|\/)/, /^node:/] },
   },
 });

@@ -26,7 +26,7 @@ import { proceduralDataset } from '../src/data/dataset.ts';
 import { proceduralPoint, proceduralWave } from '../src/data/procedural/generate.ts';
 import { SeededRandom } from '../src/data/random.ts';
 import { clipPositions } from '../src/data/clipPositions.ts';
-import { pointingErrorDeg, score, type PositionSequence } from '../src/metrics/index.ts';
+import { score, type PositionSequence } from '../src/metrics/index.ts';
 import { canonicalRig as rig } from '../src/rig/index.ts';
 import { pointDirection, shoulderRestPosition } from '../src/rig/objective.ts';
 
@@ -116,7 +116,6 @@ const rows: {
   heldOut: number;
   expected: number;
   typical: number;
-  pointingErrorDeg: number | null;
 }[] = [];
 for (const clip of proceduralDataset(rig, seed).test) {
   const samples = sameObjective(clip);
@@ -132,7 +131,6 @@ for (const clip of proceduralDataset(rig, seed).test) {
     heldOut: score(best, clipPositions(rig, clip)),
     expected: mean(others),
     typical: median(others),
-    pointingErrorDeg: l.type === 'point' ? pointingErrorDeg(best, l.target, l.arm) : null,
   });
 }
 const byType = (t?: string) => {
@@ -143,9 +141,7 @@ const byType = (t?: string) => {
     typical: mean(r.map((x) => x.typical)),
   };
 };
-const points = rows.filter((r) => r.type === 'point');
 const summary = {
-  medianPointingErrorDeg: median(points.map((r) => r.pointingErrorDeg!)),
   keep,
   seed,
   drawSeed,
@@ -158,14 +154,10 @@ if (values.json) console.log(JSON.stringify(summary, null, 2));
 else {
   for (const r of rows)
     console.log(
-      `${r.clip.padEnd(16)} N=${r.frames}  held-out clip ${r.heldOut.toFixed(2)}  others: mean ${r.expected.toFixed(2)}, median ${r.typical.toFixed(2)}` +
-        (r.type === 'point' ? `  pointing error ${r.pointingErrorDeg!.toFixed(1)} deg` : ''),
+      `${r.clip.padEnd(16)} N=${r.frames}  held-out clip ${r.heldOut.toFixed(2)}  others: mean ${r.expected.toFixed(2)}, median ${r.typical.toFixed(2)}`,
     );
   for (const t of ['point', 'wave', 'both'] as const)
     console.log(
       `${t}: held-out clips ${summary[t].heldOut.toFixed(2)}, other clips for the same objectives: mean ${summary[t].expected.toFixed(2)}, median ${summary[t].typical.toFixed(2)}`,
     );
-  console.log(
-    `median pointing error at the apex: ${summary.medianPointingErrorDeg.toFixed(1)} deg`,
-  );
 }

@@ -4,7 +4,6 @@ export * from './agent/index.ts';
 export * from './three/index.ts';
 export * from './data/clip.ts';
 export { proceduralDataset } from './data/dataset.ts';
-export { evaluateClips, meansByType } from './eval/evaluateClips.ts';
 export * from './import/index.ts';
 export { gestureToGlb } from './export/gltf.ts';
 export { toBvh } from './export/bvh.ts';

@@ -1,4 +1,7 @@
-/** The metrics panel: step latency (median, p99), pointing error, jitter and a live chart. */
+/**
+ * The metrics panel: step latency (median, p99), the finger error on screen, jitter, the replay's
+ * score, an imported style's fit with its progress, the idle playing, and a live chart.
+ */
 const el = (id: string) => document.getElementById(id)!;
 
 export class MetricsPanel {
@@ -42,8 +45,24 @@ export class MetricsPanel {
     ctx.fillText('wrist speed', 4, 11);
   }
 
+  /** The visible finger's error at the hold, on screen; null clears it (a gesture under way). */
   setPointing(deg: number | null): void {
     el('m-pointing').textContent = deg === null ? '–' : `${deg.toFixed(1)}°`;
+  }
+
+  setFit(score: number | null): void {
+    el('m-fit').textContent = score === null ? '–' : score.toFixed(2);
+  }
+
+  /** The fit's progress, 0 to 1; null hides the bar. */
+  setProgress(fraction: number | null): void {
+    const bar = el('fit-progress') as HTMLProgressElement;
+    bar.hidden = fraction === null;
+    if (fraction !== null) bar.value = fraction;
+  }
+
+  setIdle(name: string): void {
+    el('idle-name').textContent = name;
   }
 
   setJitter(mm: number | null): void {
@@ -58,8 +77,10 @@ export class MetricsPanel {
   }
 }
 
-export function status(text: string, error = false): void {
+/** The status line; `busy` shows that something is still loading. */
+export function status(text: string, error = false, busy = false): void {
   const s = el('status');
   s.textContent = text;
   s.classList.toggle('error', error);
+  s.classList.toggle('loading', busy);
 }

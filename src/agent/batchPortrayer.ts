@@ -40,7 +40,10 @@ export interface PortrayOptions {
   poses?: boolean;
   /** Apply the aim correction to points (default false: the models' own pointing). */
   aimCorrection?: boolean;
-  /** Use the fused step model where the manifest has one (default). */
+  /**
+   * Use the fused step model where the models have it (default); false runs the three files,
+   * which needs models loaded with `fused: false`.
+   */
   fused?: boolean;
 }
 

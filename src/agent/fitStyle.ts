@@ -25,6 +25,11 @@ export interface FitStyleOptions {
   elite?: number;
   /** The known styles to start from: by default the manifest's, of the clip's type. */
   styles?: readonly StyleEntry[];
+  /**
+   * Called after each round of portrayals (the known styles, then each generation) with the
+   * rounds done and their total. What it returns is awaited, so a page can yield to render there.
+   */
+  onProgress?: (done: number, total: number) => void | Promise<void>;
 }
 
 export interface StyleFit {
@@ -47,7 +52,7 @@ export async function fitStyle(
   clip: Clip,
   options: FitStyleOptions = {},
 ): Promise<StyleFit> {
-  const { seed = 1, generations = 4, candidates = 32, elite = 8 } = options;
+  const { seed = 1, generations = 4, candidates = 32, elite = 8, onProgress } = options;
   for (const [name, v, least] of [
     ['generations', generations, 0],
     ['candidates', candidates, 1],
@@ -85,12 +90,14 @@ export async function fitStyle(
       )
     ).map((positions) => score(positions, reference));
 
+  const size = m.sizes.style;
+  const rounds = size === 0 ? 1 : 1 + generations;
   const knownScores = await scoreAll(known.map((s) => s.vector));
+  await onProgress?.(1, rounds);
   const scores: Record<string, number> = {};
   known.forEach((s, k) => (scores[s.name] = knownScores[k]));
   const first = knownScores.indexOf(Math.max(...knownScores));
   let best = { vector: Array.from(known[first].vector), score: knownScores[first] };
-  const size = m.sizes.style;
   if (size === 0 || generations === 0) return { ...best, nearest: known[first].name, scores };
 
   // The first width: the spread of the type's styles, or of all of them where the type has one.
@@ -109,6 +116,7 @@ export async function fitStyle(
     const kept = order.slice(0, elite).map((k) => ({ vector: trial[k] }));
     mean = meanOf(kept, size);
     width = spread(kept, size).map((w, k) => Math.max(w, floor[k]));
+    await onProgress?.(g + 2, rounds);
   }
   return { ...best, nearest: known[first].name, scores };
 }

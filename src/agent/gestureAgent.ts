@@ -154,6 +154,15 @@ export class GestureAgent {
     return this.active !== null;
   }
 
+  get rig(): Rig {
+    return this.host.rig;
+  }
+
+  /** The joints a step moves (the action's, the eyes, the hand shape's fingers); the rest hold the stance. */
+  get movingJoints(): Int32Array {
+    return this.host.movingJoints;
+  }
+
   private begin(
     gesture: Gesture,
     frames: number,

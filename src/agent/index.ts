@@ -4,3 +4,4 @@ export * from './pool.ts';
 export * from './batchPortrayer.ts';
 export * from './fitStyle.ts';
 export type { StyleEntry } from './styles.ts';
+export * from './defaultModels.ts';

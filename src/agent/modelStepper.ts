@@ -8,7 +8,7 @@
  * computes (h, g, z)_t and the Beta's (alpha, beta); carry() then makes the row's outputs and
  * its action a_t the inputs of step t + 1.
  */
-import * as ort from 'onnxruntime-web';
+import * as ort from 'onnxruntime-web/wasm';
 import { poseFromAction, type ActionCodec } from '../rig/codec.ts';
 import { createDescriber } from '../rig/description.ts';
 import { createPoseBuffers, type PoseBuffers } from '../rig/fk.ts';
@@ -58,6 +58,10 @@ export class ModelStepper {
     this.condition = new ConditionLayout(m);
     this.feedsDescription = m.posteriorInput !== 'portrayal';
     const useStep = models.step !== null && fused;
+    if (!useStep && models.sessions === null)
+      throw new Error(
+        'these models were loaded as the fused step model alone: load them with { fused: false } to run the three files',
+      );
     const layout = useStep ? m.models.step!.layout : stepParts(m);
     this.state = new BatchRows(rows, layout.state);
     this.stateTensor = new ort.Tensor('float32', this.state.data, [rows, this.state.width]);
@@ -74,8 +78,8 @@ export class ModelStepper {
         };
     const feedsOf = (names: readonly string[]) =>
       this.threeFeeds && Object.fromEntries(names.map((n) => [n, this.threeFeeds![n]]));
-    this.portrayalFeeds = feedsOf(models.sessions.portrayal.inputNames);
-    this.behaviourFeeds = feedsOf(models.sessions.behaviour.inputNames);
+    this.portrayalFeeds = models.sessions && feedsOf(models.sessions.portrayal.inputNames);
+    this.behaviourFeeds = models.sessions && feedsOf(models.sessions.behaviour.inputNames);
     this.learnedPose = Float64Array.from(rig.neutral);
     this.fk = createPoseBuffers(rig.joints.length);
     this.describe = createDescriber(rig);
@@ -149,7 +153,7 @@ export class ModelStepper {
     const start = feeds.start.data as Float32Array;
     for (let i = 0; i < this.rows; i++)
       start.set(this.condition.start(this.state.row('condition', i)), i * 45);
-    const s = this.models.sessions;
+    const s = this.models.sessions!;
     const take = (t: ort.Tensor, name: string) => {
       const src = t.data as Float32Array;
       const size = src.length / this.rows;

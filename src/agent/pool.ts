@@ -99,7 +99,8 @@ export class AgentPool implements AgentHost {
     const size = options.size ?? 1;
     if (!Number.isInteger(size) || size < 1)
       throw new Error(`pool size must be a positive integer, not ${options.size}`);
-    return new AgentPool(rig, await loadModels(read, rig, size), options);
+    const models = await loadModels(read, rig, { batch: size, fused: options.fused !== false });
+    return new AgentPool(rig, models, options);
   }
 
   get manifest() {

@@ -7,6 +7,8 @@
 import { cpus } from 'node:os';
 import { AnimationClip, AnimationMixer, QuaternionKeyframeTrack } from 'three';
 import { AgentPool } from '../agent/pool.ts';
+import { MODEL_NAMES, type AgentManifest } from '../agent/manifest.ts';
+import { ManifestError } from '../agent/manifestError.ts';
 import type { ModelReader } from '../agent/sessions.ts';
 import { clipPoses } from '../data/clip.ts';
 import { proceduralWave } from '../data/procedural/generate.ts';
@@ -22,7 +24,10 @@ export interface BenchResult {
   agentStep: Record<string, Timing & { perAgentMedian: number }>;
   /** The onnxruntime call alone, by pool size: the rest of a step is codec, FK and layers. */
   modelCall: Record<string, Timing>;
-  /** The same with the three model files (three calls a frame), one agent. */
+  /**
+   * The same with the three model files (three calls a frame), one agent; null where the models
+   * have no fused step model or the folder lacks the three files.
+   */
   agentStepThreeFiles: Timing | null;
   binding: Timing;
   learnedFrame: Timing;
@@ -58,6 +63,19 @@ function bakeCannedClip(rig: Rig, binding: MixamoBinding, poses: Float64Array[])
 }
 
 const CROWD = 64;
+
+const threeFiles = (m: AgentManifest) => MODEL_NAMES.map((name) => m.models[name].file);
+
+/** Whether `read` has every one of `files` (a reader reports a missing one as a ManifestError). */
+async function readsAll(read: ModelReader, files: string[]): Promise<boolean> {
+  try {
+    for (const file of files) await read(file);
+    return true;
+  } catch (e) {
+    if (e instanceof ManifestError) return false;
+    throw e;
+  }
+}
 
 export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise<BenchResult> {
   const agentStep: BenchResult['agentStep'] = {};
@@ -95,8 +113,12 @@ export async function runBench(read: ModelReader, rig: Rig, runs = 400): Promise
     agentStep[String(n)] = { ...r.timing, perAgentMedian: r.timing.median / n };
     modelCall[String(n)] = r.modelCall;
   }
-  // The baseline for the fused model, in the same run.
-  const agentStepThreeFiles = fusedModel ? (await timeSteps(1, false)).timing : null;
+  // The baseline for the fused model, in the same run, where the folder has the three files
+  // (the installed package ships step.onnx alone).
+  const agentStepThreeFiles =
+    fusedModel && (await readsAll(read, threeFiles(warm.manifest)))
+      ? (await timeSteps(1, false)).timing
+      : null;
 
   // The same character for both: the default mannequin.
   const character = createMannequin(rig);

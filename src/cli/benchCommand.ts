@@ -2,6 +2,7 @@ import { parseArgs } from 'node:util';
 import { directoryReader } from '../agent/nodeReader.ts';
 import { formatBench, runBench } from '../bench/runBench.ts';
 import { canonicalRig } from '../rig/index.ts';
+import { DEFAULT_MODELS_DIR } from './defaultModelsDir.ts';
 import { UsageError } from './errors.ts';
 
 export const benchUsage = 'rlanimate bench [--models DIR] [--runs N] [--json]';
@@ -10,7 +11,7 @@ export async function benchCommand(argv: string[]): Promise<string> {
   const { values } = parseArgs({
     args: argv,
     options: {
-      models: { type: 'string', default: 'public/models' },
+      models: { type: 'string', default: DEFAULT_MODELS_DIR },
       runs: { type: 'string', default: '400' },
       json: { type: 'boolean', default: false },
     },

@@ -10,18 +10,13 @@ import { modelPortrayer } from '../eval/agentPortrayer.ts';
 import { evaluate } from '../eval/evaluation.ts';
 import { summarize } from '../eval/summary.ts';
 import { canonicalRig } from '../rig/index.ts';
+import { commandLine } from './commandLine.ts';
 import { UsageError } from './errors.ts';
 import { readEvalClips, SPLITS, type Split } from './evalClips.ts';
 import { evalTables } from './evalTables.ts';
 
 export const evalUsage =
   'rlanimate eval --models DIR --clips DATASET|DIR|FILE... [--split test|seen|train|all] [--baselines] [--json]';
-
-/** The command line as a user would type it, each argument quoted for a POSIX shell where it needs it. */
-function commandLine(argv: readonly string[]): string {
-  const quote = (a: string) => (/^[\w@%+=:,./-]+$/.test(a) ? a : `'${a.replace(/'/g, `'\\''`)}'`);
-  return ['npx', 'rlanimate', 'eval', ...argv.map(quote)].join(' ');
-}
 
 export async function evalCommand(argv: string[]): Promise<string> {
   const { values, positionals } = parseArgs({
@@ -65,7 +60,7 @@ export async function evalCommand(argv: string[]): Promise<string> {
   if (values.json)
     return JSON.stringify({
       split,
-      command: commandLine(argv),
+      command: commandLine('eval', argv),
       models: values.models,
       clips: paths,
       portrayals: result.portrayals,

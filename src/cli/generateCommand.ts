@@ -1,4 +1,5 @@
-import { renameSync, writeFileSync } from 'node:fs';
+import { existsSync, renameSync, statSync, writeFileSync } from 'node:fs';
+import { dirname } from 'node:path';
 import { parseArgs } from 'node:util';
 import { portrayBatch } from '../agent/batchPortrayer.ts';
 import { pointGesture } from '../agent/gestureAgent.ts';
@@ -11,6 +12,7 @@ import { toBvh } from '../export/bvh.ts';
 import { gestureToGlb } from '../export/gltf.ts';
 import { canonicalRig } from '../rig/index.ts';
 import { gestureHead, type Arm, type Gesture } from '../rig/objective.ts';
+import { DEFAULT_MODELS_DIR } from './defaultModelsDir.ts';
 import { UsageError } from './errors.ts';
 import { parseVector3 } from './readJson.ts';
 
@@ -31,7 +33,7 @@ export async function generateCommand(argv: string[]): Promise<string> {
       exaggeration: { type: 'string', default: '0.5' },
       frames: { type: 'string' },
       style: { type: 'string' },
-      models: { type: 'string', default: 'public/models' },
+      models: { type: 'string', default: DEFAULT_MODELS_DIR },
       out: { type: 'string' },
     },
     strict: true,
@@ -42,6 +44,9 @@ export async function generateCommand(argv: string[]): Promise<string> {
   if (!extension)
     throw new UsageError(`--out ${values.out}: write .json (a clip), .glb (glTF binary) or .bvh`);
   const format = extension as 'json' | 'bvh' | 'glb';
+  const folder = dirname(values.out);
+  if (!existsSync(folder) || !statSync(folder).isDirectory())
+    throw new UsageError(`--out ${values.out}: there is no folder ${folder}`);
   if (values.arm !== undefined && values.arm !== 'left' && values.arm !== 'right')
     throw new UsageError(`--arm must be left or right, not '${values.arm}'`);
   const rig = canonicalRig;
@@ -114,7 +119,13 @@ export async function generateCommand(argv: string[]): Promise<string> {
             }),
           );
   const tmp = `${values.out}.tmp`;
-  writeFileSync(tmp, text);
-  renameSync(tmp, values.out);
+  try {
+    writeFileSync(tmp, text);
+    renameSync(tmp, values.out);
+  } catch (e) {
+    throw new UsageError(
+      `--out ${values.out}: cannot write it (${(e as NodeJS.ErrnoException).code ?? e})`,
+    );
+  }
   return JSON.stringify({ out: values.out, frames: poses.length, label, style: styleName });
 }

@@ -8,6 +8,7 @@ import { fuzzCommand, fuzzUsage } from './fuzzCommand.ts';
 import { generateCommand, generateUsage } from './generateCommand.ts';
 import { importCommand, importUsage } from './importCommand.ts';
 import { metricsCommand, metricsUsage } from './metricsCommand.ts';
+import { probeCommand, probeUsage } from './probeCommand.ts';
 import { isCommandResult, type CommandResult } from './result.ts';
 
 const commands: Record<
@@ -18,6 +19,7 @@ const commands: Record<
   fk: fkCommand,
   dataset: datasetCommand,
   eval: evalCommand,
+  probe: probeCommand,
   bench: benchCommand,
   generate: generateCommand,
   import: importCommand,
@@ -30,6 +32,7 @@ const usage = [
   `  ${fkUsage}`,
   `  ${datasetUsage}`,
   `  ${evalUsage}`,
+  `  ${probeUsage}`,
   `  ${benchUsage}`,
   `  ${generateUsage}`,
   `  ${importUsage}`,

@@ -4,7 +4,6 @@ import {
   fingerErrorDeg,
   maxJointStep,
   meanJointErrorCm,
-  pointingErrorDeg,
   score,
   scoreWithoutPenalty,
   smoothness,
@@ -19,14 +18,14 @@ import { UsageError } from './errors.ts';
 import { parseVector3, readJsonFile } from './readJson.ts';
 
 export const metricsUsage =
-  'rlanimate metrics --gen GEN.json --ref REF.json [--arm left|right [--target x,y,z [--tips GEN_TIPS.json]]]';
+  "rlanimate metrics --gen GEN.json --ref REF.json [--arm left|right [--target x,y,z --tips GEN_TIPS.json]] (the finger error at a target needs gen's index fingertips, [frames][2][3])";
 
 /**
  * Prints, for two [frames][10][3] sequences: score, smoothness, jerk, the score without its
  * penalty, the mean joint error, the largest joint step of gen and the deepest its arms go into
  * the torso (each with where); with --arm, both sequences' wave swings on that arm; with
- * --target, gen's pointing error; with --tips too (gen's fingertips, [frames][2][3]), its error on
- * the visible finger.
+ * --target and --tips (gen's index fingertips, [frames][2][3]), gen's pointing error on the
+ * visible finger.
  */
 export function metricsCommand(argv: string[]): string {
   const { values } = parseArgs({
@@ -48,6 +47,10 @@ export function metricsCommand(argv: string[]): string {
     throw new UsageError('--target needs --arm left|right');
   if (values.tips !== undefined && values.target === undefined)
     throw new UsageError('--tips needs --target and --arm');
+  if (values.target !== undefined && values.tips === undefined)
+    throw new UsageError(
+      "--target needs --tips GEN_TIPS.json: the finger error is measured on gen's fingertips",
+    );
   try {
     const gen = toSequence(readJsonFile(values.gen, 'gen'), 'gen');
     const ref = toSequence(readJsonFile(values.ref, 'ref'), 'ref');
@@ -75,10 +78,8 @@ export function metricsCommand(argv: string[]): string {
     };
     if (arm !== undefined)
       result.waveSwings = { gen: waveSwings(gen, arm), ref: waveSwings(ref, arm) };
-    if (target !== undefined && arm !== undefined) {
-      result.pointingErrorDeg = pointingErrorDeg(gen, target, arm);
-      if (tips !== undefined) result.fingerErrorDeg = fingerErrorDeg(gen, tips, target, arm);
-    }
+    if (target !== undefined && tips !== undefined && arm !== undefined)
+      result.fingerErrorDeg = fingerErrorDeg(gen, tips, target, arm);
     return JSON.stringify(result);
   } catch (e) {
     if (e instanceof MetricInputError) throw new UsageError(e.message);

@@ -37,6 +37,8 @@ export interface FittedStyle {
 export interface AgentPortrayer {
   styles: readonly AgentStyle[];
   defaultStyles: Partial<Record<GestureType, string>>;
+  /** Whether the agent has a style input, so that a style can be fitted to a clip. */
+  takesStyle: boolean;
   portray(requests: readonly ClipPortrayalRequest[]): Promise<Motion[]>;
   fitStyle(clip: Clip): Promise<FittedStyle>;
 }
@@ -54,6 +56,7 @@ export function modelPortrayer(models: AgentModels, rig: Rig): AgentPortrayer {
   return {
     styles: m.styles,
     defaultStyles: m.defaultStyles,
+    takesStyle: m.sizes.style > 0,
     async portray(requests) {
       const done = await portrayBatch(
         models,

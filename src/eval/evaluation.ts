@@ -84,7 +84,10 @@ export async function evaluate(input: EvaluationInput): Promise<Evaluation> {
   );
   portrayed.forEach((motion, i) => (made[i].agent = { motion }));
 
-  const unseen = clips.flatMap((clip, i) => (picks[i].from === 'own' ? [] : [i]));
+  // An agent without a style input portrays a clip the same whatever style is fitted to it.
+  const unseen = clips.flatMap((clip, i) =>
+    !agent.takesStyle || picks[i].from === 'own' ? [] : [i],
+  );
   const fits: FittedStyle[] = [];
   for (const i of unseen) fits.push(await agent.fitStyle(clips[i]));
   const fitted = unseen.length

@@ -31,6 +31,7 @@
  */
 import { waveSwings, type PositionSequence, type TipSequence } from '../metrics/index.ts';
 import type { Arm, GestureType } from '../rig/objective.ts';
+import { INDEX, SHOULDER, SIDE, WRIST, armLength, at, dist } from './jointPositions.ts';
 import type { MotionLabel } from './label.ts';
 
 export type FlagCode =
@@ -52,27 +53,6 @@ export const MAX_ACTIVE_S = 5;
 export const MAX_FINGER_BEND_DEG = 90;
 /** Reversals of the raised forearm that make a wave: twice side to side and back. */
 export const WAVE_MIN_REVERSALS = 4;
-
-const SIDE = { left: 0, right: 5 } as const;
-const SHOULDER = 1,
-  ELBOW = 2,
-  WRIST = 3,
-  INDEX = 4;
-
-function at(x: PositionSequence, t: number, j: number): [number, number, number] {
-  const o = t * 30 + j * 3;
-  return [x.data[o], x.data[o + 1], x.data[o + 2]];
-}
-
-const dist = (a: number[], b: number[]) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
-
-function armLength(x: PositionSequence, arm: Arm): number {
-  const s = SIDE[arm];
-  return (
-    dist(at(x, 0, s + SHOULDER), at(x, 0, s + ELBOW)) +
-      dist(at(x, 0, s + ELBOW), at(x, 0, s + WRIST)) || 1
-  );
-}
 
 /** The wrist's height above its shoulder at the first frame, in arm lengths. */
 export function startHeight(x: PositionSequence, arm: Arm): number {

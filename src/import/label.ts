@@ -4,20 +4,21 @@
  * - the arm is the side whose wrist travels further;
  * - leading and trailing rest (both hands within REST_M of the first or last frame) is trimmed;
  * - the motion's own type: a wave swings the raised forearm to and fro. The index base's path
- *   about the elbow is followed on each axis and its turns of more than STROKE_M counted; with
- *   WAVE_REVERSALS or more on one axis (two swings out and back) while the forearm points at
- *   least WAVE_FOREARM_ELEVATION upwards (its 75th percentile), the motion is waving. A reach
- *   out and back turns once or twice; an angry, jabbing point turns often with a level forearm;
+ *   about the elbow is followed on each axis and its turns of STROKE_M or more counted (the
+ *   metrics' turningPoints); with WAVE_REVERSALS or more on one axis (two swings out and back)
+ *   while the forearm points at least WAVE_FOREARM_ELEVATION upwards (its 75th percentile), the
+ *   motion is waving. A reach out and back turns once or twice; an angry, jabbing point turns
+ *   often with a level forearm;
  * - the pointing target is on the ray of the finger people see, the index finger from its base
  *   (HandIndex1) to its tip (HandIndex4), at the apex frame of the metrics (apexFrame),
  *   TARGET_DISTANCE_M beyond the tip (a clip shows a direction, not a distance), so the
- *   metrics' fingerErrorDeg of a clip against its own label is zero. The wrist to index base
- *   line (pointingErrorDeg) runs about 13 degrees off it;
+ *   metrics' fingerErrorDeg of a clip against its own label is zero;
  * - the wave measure (waveScale.ts) on the labelled arm, which maps to the exaggeration on a
  *   fixed scale.
  */
-import { apexFrame, type PositionSequence } from '../metrics/index.ts';
+import { apexFrame, turningPoints, type PositionSequence } from '../metrics/index.ts';
 import type { Arm } from '../rig/objective.ts';
+import { ELBOW, INDEX, SHOULDER, SIDE, WRIST, at, dist } from './jointPositions.ts';
 import { waveMeasure, type WaveMeasure } from './waveScale.ts';
 
 export const REST_M = 0.015;
@@ -29,20 +30,6 @@ export const WAVE_FOREARM_ELEVATION = 0.15;
 export const WAVE_REVERSALS = 4;
 export const SMOOTHING_FRAMES = 15;
 export const TARGET_DISTANCE_M = 1.5;
-
-const FRAME = 30;
-const SIDE = { left: 0, right: 5 } as const;
-const SHOULDER = 1,
-  ELBOW = 2,
-  WRIST = 3,
-  INDEX = 4;
-
-function at(x: PositionSequence, t: number, joint: number): [number, number, number] {
-  const o = t * FRAME + joint * 3;
-  return [x.data[o], x.data[o + 1], x.data[o + 2]];
-}
-
-const dist = (a: number[], b: number[]) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 
 /** The frames [start, end] (inclusive) left after trimming rest at both ends, or null if still. */
 export function activeRange(x: PositionSequence): [number, number] | null {
@@ -76,35 +63,12 @@ export function wristTravel(x: PositionSequence, arm: Arm): number {
 }
 
 export interface Oscillation {
-  /** Turns of the index base about the elbow of more than STROKE_M, on its busiest axis. */
+  /** Turns of the index base about the elbow of STROKE_M or more, on its busiest axis. */
   reversals: number;
   /** RMS of the hand's deviation from its 0.5 s moving average, metres. */
   amplitudeM: number;
   /** 75th percentile of the forearm's elevation (the vertical part of elbow to wrist). */
   forearmElevation: number;
-}
-
-/** Reversals of a 1-D path with hysteresis: a turn counts once the path has come back `stroke`. */
-export function reversals(path: ArrayLike<number>, stroke: number): number {
-  let count = 0,
-    direction = 0,
-    hi = -Infinity,
-    lo = Infinity;
-  for (let t = 0; t < path.length; t++) {
-    const s = path[t];
-    hi = Math.max(hi, s);
-    lo = Math.min(lo, s);
-    if (direction >= 0 && s < hi - stroke) {
-      if (direction > 0) count++;
-      direction = -1;
-      hi = lo = s;
-    } else if (direction <= 0 && s > lo + stroke) {
-      if (direction < 0) count++;
-      direction = 1;
-      hi = lo = s;
-    }
-  }
-  return count;
 }
 
 const percentile = (xs: number[], q: number) => {
@@ -114,11 +78,12 @@ const percentile = (xs: number[], q: number) => {
 
 export function oscillation(x: PositionSequence, arm: Arm): Oscillation {
   const s = SIDE[arm];
-  const turns = [0, 1, 2].map((c) =>
-    reversals(
-      Array.from({ length: x.frames }, (_, t) => at(x, t, s + INDEX)[c] - at(x, t, s + ELBOW)[c]),
-      STROKE_M,
-    ),
+  const turns = [0, 1, 2].map(
+    (c) =>
+      turningPoints(
+        Array.from({ length: x.frames }, (_, t) => at(x, t, s + INDEX)[c] - at(x, t, s + ELBOW)[c]),
+        STROKE_M,
+      ).length,
   );
   const elevation = Array.from({ length: x.frames }, (_, t) => {
     const e = at(x, t, s + ELBOW),

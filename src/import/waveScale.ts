@@ -16,6 +16,7 @@
 import type { ExaggerationScale } from '../data/clip.ts';
 import type { PositionSequence } from '../metrics/index.ts';
 import type { Arm } from '../rig/objective.ts';
+import { SHOULDER, SIDE, WRIST, armLength } from './jointPositions.ts';
 
 export const WAVE_EXAGGERATION_SCALE: ExaggerationScale = {
   measure: 'wave-swing-height-1',
@@ -34,11 +35,6 @@ export interface WaveMeasure {
   height: number;
 }
 
-const SIDE = { left: 0, right: 5 } as const;
-const SHOULDER = 1,
-  ELBOW = 2,
-  WRIST = 3;
-
 function joint(x: PositionSequence, t: number, j: number, c: number): number {
   return x.data[t * 30 + j * 3 + c];
 }
@@ -53,8 +49,7 @@ function distance(x: PositionSequence, t: number, i: number, u: number, j: numbe
 
 export function waveMeasure(x: PositionSequence, arm: Arm): WaveMeasure {
   const s = SIDE[arm];
-  const length =
-    distance(x, 0, s + SHOULDER, 0, s + ELBOW) + distance(x, 0, s + ELBOW, 0, s + WRIST) || 1;
+  const length = armLength(x, arm);
   const reach = Array.from({ length: x.frames }, (_, t) => distance(x, t, s + WRIST, 0, s + WRIST));
   const farthest = Math.max(...reach);
   const raised = reach.map((r) => r >= RAISED_FRACTION * farthest);

@@ -1,9 +1,9 @@
 /**
  * The paper's metrics (docs/contract.md, "Metrics"), the same definitions as
- * training/rlanimate/metrics.py: score (eq. 8, 9), smoothness, jitter, pointing error, wrist jerk;
- * and beside them for real motion (the same section): the score without its penalty, the mean joint
- * error, the largest joint step and the pointing error on the visible finger (wave swings and
- * torso penetration are in swings.ts and penetration.ts).
+ * training/rlanimate/metrics.py: score (eq. 8, 9), smoothness, jitter, wrist jerk; and beside them
+ * for real motion (the same section): the score without its penalty, the mean joint error, the
+ * largest joint step and the pointing error on the visible finger (wave swings and torso
+ * penetration are in swings.ts and penetration.ts).
  */
 import { INDEX, SIDE, TIP_SIDE, WRIST } from './joints.ts';
 import { createSavgol, savgolFilter } from './savgol.ts';
@@ -172,36 +172,6 @@ export function apexFrame(x: PositionSequence, arm: 'left' | 'right'): number {
   return longestRunMiddle(still);
 }
 
-/**
- * Angle (degrees) between the hand's pointing direction (wrist to index base) and the direction
- * from the index base to the target, at the apex frame. The visible finger runs about 13 degrees
- * off this line: fingerErrorDeg, on the fingertip, is the measure of record.
- */
-export function pointingErrorDeg(
-  x: PositionSequence,
-  target: ArrayLike<number>,
-  arm: 'left' | 'right',
-): number {
-  if (arm !== 'left' && arm !== 'right')
-    throw new MetricInputError(`arm must be 'left' or 'right', not ${String(arm)}`);
-  if (target.length !== 3 || !Array.from(target).every(Number.isFinite)) {
-    throw new MetricInputError('target must be three finite numbers');
-  }
-  checkMinFrames(x, 'positions', 1);
-  const t = apexFrame(x, arm);
-  const s = SIDE[arm];
-  const w = t * FRAME_SIZE + (s + WRIST) * 3,
-    i = t * FRAME_SIZE + (s + INDEX) * 3;
-  const hand = [0, 1, 2].map((c) => x.data[i + c] - x.data[w + c]);
-  const toTarget = [0, 1, 2].map((c) => target[c] - x.data[i + c]);
-  const nh = Math.hypot(...hand),
-    nt = Math.hypot(...toTarget);
-  if (nh < 1e-9 || nt < 1e-9)
-    throw new MetricInputError('target is at the index finger: no direction to compare');
-  const cos = (hand[0] * toTarget[0] + hand[1] * toTarget[1] + hand[2] * toTarget[2]) / (nh * nt);
-  return (Math.acos(Math.min(1, Math.max(-1, cos))) * 180) / Math.PI;
-}
-
 /** 100 - sum error_t / frames: the score without eq. 9's log penalty. */
 export function scoreWithoutPenalty(gen: PositionSequence, ref: PositionSequence): number {
   const e = frameErrors(gen, ref);
@@ -264,9 +234,9 @@ export function maxJointStepM(x: PositionSequence): number {
 }
 
 /**
- * The pointing error on the visible index finger, the measure of record: at the apex frame t of x
- * (apexFrame), the angle (degrees) between tip_t - base_t and target - base_t, base the arm's
- * index base (HandIndex1) and tip its fingertip (HandIndex4) from tips.
+ * The pointing error on the visible index finger: at the apex frame t of x (apexFrame), the angle
+ * (degrees) between tip_t - base_t and target - base_t, base the arm's index base (HandIndex1)
+ * and tip its fingertip (HandIndex4) from tips.
  */
 export function fingerErrorDeg(
   x: PositionSequence,

@@ -1,6 +1,6 @@
 /**
  * Arms into the torso, with capsules on the rig: the same definitions as torso_penetration and
- * segment_distance in training/rlanimate/metrics.py.
+ * segment_distance in training/rlanimate/penetration.py.
  */
 import { COLLAR, ELBOW, INDEX, SIDE, WRIST } from './joints.ts';
 import { FRAME_SIZE, checkMinFrames, type PositionSequence } from './sequence.ts';

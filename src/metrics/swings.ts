@@ -1,6 +1,6 @@
 /**
  * Wave swings: how often and how far the raised forearm swings side to side, the same definition
- * as waveSwings in training/rlanimate/metrics.py.
+ * as wave_swings in training/rlanimate/swings.py.
  */
 import { ELBOW, SIDE, WRIST } from './joints.ts';
 import { FRAME_SIZE, checkArm, checkMinFrames, type PositionSequence } from './sequence.ts';
@@ -28,8 +28,8 @@ export interface WaveSwings {
 
 /**
  * The extremes a 1-D path turns at, with hysteresis: a turn counts once the path has come back at
- * least `stroke` from its extreme (the first departure only sets the direction, as label.ts's
- * reversals). Returns each turn's extreme value, in order.
+ * least `stroke` from its extreme (the first departure only sets the direction). Returns each
+ * turn's extreme value, in order.
  */
 export function turningPoints(path: ArrayLike<number>, stroke: number): number[] {
   const turns: number[] = [];

@@ -3,11 +3,12 @@
  * three-vrm's VRMHumanoidRig: each real bone's world rotation is the canonical joint's global
  * rotation times a constant rest correction, which also aligns the canonical bone direction with
  * the real one, so characters whose rest pose is not an exact T-pose still point where the
- * canonical rig points. Bones are found by name, whatever their prefix or naming scheme (three/boneNames.ts). Nothing allocates per
- * frame.
+ * canonical rig points. Bones are found by name, whatever their prefix or naming scheme
+ * (three/boneNames.ts). `read` is the inverse: the pose the bones are in (an AnimationMixer's,
+ * say) as canonical local rotations. Nothing allocates per frame.
  */
 import { Object3D, Quaternion, Vector3 } from 'three';
-import { mul, type Vec } from '../rig/quat.ts';
+import { inv, mul, normalize, type Vec } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
 import { findSkeleton } from './boneNames.ts';
 
@@ -24,6 +25,8 @@ export const REQUIRED_BONES = [
 ];
 
 const _q = new Quaternion();
+const _inverse = new Float64Array(4);
+const IDENTITY = [1, 0, 0, 0];
 
 export interface BoundJoint {
   joint: number;
@@ -41,6 +44,8 @@ export class MixamoBinding {
   readonly missing: string[] = [];
   private readonly global: Float64Array;
   private readonly world: Quaternion[];
+  /** Slot in `joints` of each rig joint, -1 where the character lacks it. */
+  private readonly slotOf: Int32Array;
 
   /** Binds `root` (a loaded character or the default mannequin) in its current, rest pose. */
   constructor(
@@ -97,6 +102,7 @@ export class MixamoBinding {
     });
     this.global = new Float64Array(rig.joints.length * 4);
     this.world = this.joints.map(() => new Quaternion());
+    this.slotOf = Int32Array.from(rig.joints, (_, j) => slot.get(j) ?? -1);
   }
 
   /** Poses the character from canonical local rotations [J * 4] ([w, x, y, z]). */
@@ -118,6 +124,46 @@ export class MixamoBinding {
       else _q.copy(this.world[b.parent]).invert();
       b.bone.quaternion.copy(_q.multiply(w));
     }
+  }
+
+  /**
+   * The character's current pose as canonical local rotations [J * 4] ([w, x, y, z]): the
+   * inverse of update(), so update(read()) leaves every bound bone where it was. A joint the
+   * character lacks takes its rotation from `fallback` (a canonical pose; the identity where
+   * omitted). Allocates nothing.
+   */
+  read(out: Float64Array, fallback?: Vec): Float64Array {
+    const rig = this.rig;
+    const g = this.global;
+    for (let j = 0; j < rig.parents.length; j++) {
+      const o = j * 4;
+      const k = this.slotOf[j];
+      const p = rig.parents[j];
+      if (k < 0) {
+        if (fallback) for (let c = 0; c < 4; c++) out[o + c] = fallback[o + c];
+        else out.set(IDENTITY, o);
+        if (p < 0) for (let c = 0; c < 4; c++) g[o + c] = out[o + c];
+        else mul(g, o, g, p * 4, out, o);
+        continue;
+      }
+      const b = this.joints[k];
+      // world = parentWorld * local; canonical global = world * correction^-1
+      const w = this.world[k].copy(b.parent < 0 ? b.parentRest : this.world[b.parent]);
+      w.multiply(b.bone.quaternion);
+      _q.copy(b.correction).invert().premultiply(w);
+      g[o] = _q.w;
+      g[o + 1] = _q.x;
+      g[o + 2] = _q.y;
+      g[o + 3] = _q.z;
+      if (p < 0) for (let c = 0; c < 4; c++) out[o + c] = g[o + c];
+      else {
+        inv(_inverse, 0, g, p * 4);
+        mul(out, o, _inverse, 0, g, o);
+      }
+      normalize(out, o, out, o);
+      if (out[o] < 0) for (let c = 0; c < 4; c++) out[o + c] = -out[o + c];
+    }
+    return out;
   }
 
   /** World position of a bound joint after the scene's matrices are updated. */

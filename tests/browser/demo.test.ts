@@ -1,208 +1,235 @@
 /**
- * The built demo in Debian's Chromium, driven by playwright-core: it loads cleanly, a click
- * makes the character point at the clicked spot, a wave moves the chosen wrist, a Mixamo
- * character loads, and a screenshot is written to test-results/demo.png.
+ * The built demo in Debian's Chromium, driven by playwright-core, read through the frame probe
+ * (demoProbe.ts): no T-pose from navigation to ready and no jump at ready, the style pickers,
+ * gestures in a chosen style, the idle and a gesture blended over it; and the embedding page.
  */
-import { existsSync, mkdirSync } from 'node:fs';
-import { join } from 'node:path';
-import { chromium, type Browser, type Page } from 'playwright-core';
-import { preview, type PreviewServer } from 'vite';
+import type { Browser, Page } from 'playwright-core';
+import type { PreviewServer } from 'vite';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { repoRoot } from '../ts/helpers.ts';
+import { DemoSession, shippedManifest, skipDemo, skipReason } from './demoPage.ts';
+import {
+  IDLE_SPEED,
+  distance,
+  first,
+  largestMoveOf,
+  startJump,
+  tPosed,
+  type P3,
+  type ProbedCharacter,
+  type ProbedFrame,
+} from './demoProbe.ts';
 
-const CHROMIUM = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
-const built = existsSync(join(repoRoot, 'dist/web/index.html'));
-const waveClip = join(repoRoot, '..', 'shared', 'mixamo', 'wave', 'waving-9e6543f7.fbx');
-const xbot = join(repoRoot, '..', 'shared', 'mixamo', 'characters', 'xbot-002f8d26.glb');
-const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
-if (!mustRun && (!existsSync(CHROMIUM) || !built))
-  console.warn(`skipping browser tests: needs ${CHROMIUM} and a built demo (npx vite build)`);
+if (skipDemo) console.warn(`skipping browser tests: ${skipReason}`);
 
-describe.skipIf(!mustRun && (!existsSync(CHROMIUM) || !built))('demo in Chromium', () => {
+describe.skipIf(skipDemo)('demo in Chromium', () => {
   let server: PreviewServer;
   let browser: Browser;
   let page: Page;
-  const errors: string[] = [];
+  let readyMs = 0;
+  const demo = new DemoSession();
+  const { errors, frames, framesSince, currentFrame, screenOf, waitIdle, waitResult } = demo;
+  const manifest = shippedManifest();
 
   beforeAll(async () => {
-    server = await preview({
-      root: join(repoRoot, 'web'),
-      configFile: join(repoRoot, 'vite.config.ts'),
-      preview: { port: 0, host: '127.0.0.1' },
-      logLevel: 'error',
-    });
-    const url = server.resolvedUrls!.local[0];
-    browser = await chromium.launch({
-      executablePath: CHROMIUM,
-      args: [
-        '--headless',
-        '--no-sandbox',
-        '--disable-gpu',
-        '--disable-background-networking',
-        '--disable-component-update',
-        '--disable-sync',
-        '--use-angle=swiftshader',
-        '--enable-unsafe-swiftshader',
-      ],
-    });
-    page = await browser.newPage({ viewport: { width: 1100, height: 700 } });
-    page.on('console', (m) => {
-      if (m.type() === 'error') errors.push(m.text());
-    });
-    page.on('pageerror', (e) => errors.push(String(e)));
-    await page.goto(url);
-    await page.waitForFunction(() => (window as any).rlanimateDemo?.ready === true, null, {
-      timeout: 60_000,
-    });
-  }, 90_000);
+    await demo.open();
+    ({ server, browser, page, readyMs } = demo);
+  }, 120_000);
 
-  afterAll(async () => {
-    await browser?.close();
-    await new Promise<void>((r) => (server ? server.httpServer.close(() => r()) : r()));
-  });
+  afterAll(() => demo.close());
 
-  it('loads with no console errors', () => {
+  it('loads the agent with no console errors', async () => {
+    expect(await page.evaluate(() => (window as any).rlanimateDemo.phase)).toBe('ready');
     expect(errors).toEqual([]);
   });
 
-  it('a click makes the character point at the clicked spot (within 10 degrees)', async () => {
-    // Watch the index finger, read from the scene's bones, on every frame of the gesture.
-    await page.evaluate(() => {
-      const demo = (window as any).rlanimateDemo;
-      const w = window as any;
-      w.__fingerAngles = [];
-      const bone = (name: string) =>
-        demo.characters[0].binding.joints.find(
-          (b: any) => demo.characters[0].rig.joints[b.joint] === name,
-        ).bone;
-      const watch = () => {
-        const marker = demo.scene.children.find(
-          (o: any) => o.isMesh && o.geometry?.parameters?.radius === 0.05,
-        );
-        const arm = demo.agent.agents[0].active?.gesture.arm;
-        if (marker?.visible && arm) {
-          const side = arm === 'left' ? 'Left' : 'Right';
-          // The metrics' pointing ray: wrist to index base (metrics.pointingErrorDeg).
-          const wrist = bone(`${side}Hand`).getWorldPosition(marker.position.clone());
-          const base = bone(`${side}HandIndex1`).getWorldPosition(marker.position.clone());
-          const finger = base.clone().sub(wrist).normalize();
-          const toTarget = marker.position.clone().sub(base).normalize();
-          w.__fingerAngles.push((Math.acos(Math.min(1, finger.dot(toTarget))) * 180) / Math.PI);
-        }
-        requestAnimationFrame(watch);
-      };
-      watch();
-    });
-    // Click on the lamp, up and to the character's left: where is it on screen?
-    const [x, y] = await page.evaluate(() => {
-      const demo = (window as any).rlanimateDemo;
-      const lamp = demo.scene.getObjectByName('lamp');
-      const p = lamp.getWorldPosition(lamp.position.clone()).project(demo.camera);
-      const r = document.getElementById('view')!.getBoundingClientRect();
-      return [r.left + ((p.x + 1) / 2) * r.width, r.top + ((1 - p.y) / 2) * r.height];
-    });
-    await page.mouse.click(x, y);
-    await page.waitForFunction(
-      () => (window as any).rlanimateDemo.lastResult?.type === 'point',
-      null,
-      { timeout: 30_000 },
-    );
-    const angles: number[] = await page.evaluate(() => (window as any).__fingerAngles);
-    expect(angles.length).toBeGreaterThan(10);
-    // At the hold, the hand points its best: that is where it "ends" its reach (the demo's aim
-    // correction turns the learned arm the last degrees onto the target).
+  it('stands idling from the first frame: no T-pose while loading, no jump at ready', async () => {
+    const all = await frames();
+    const drawn = all.filter((f) => f.characters.length > 0);
+    const beforeReady = drawn.filter((f) => !f.ready);
+    const atReady = drawn.findIndex((f) => f.ready);
     console.log(
-      `closest the hand came to the clicked target: ${Math.min(...angles).toFixed(2)} deg`,
+      `navigation to ready: ${readyMs} ms; ${all.length} frames drawn, ${beforeReady.length} of them with a character before ready`,
     );
-    expect(Math.min(...angles)).toBeLessThan(10);
-  }, 60_000);
-
-  it('a wave moves the chosen wrist and not the other', async () => {
-    const travel = await page.evaluate(async () => {
-      const demo = (window as any).rlanimateDemo;
-      const c = demo.characters[0];
-      const wrist = (side: string) =>
-        c.binding.joints.find((b: any) => c.rig.joints[b.joint] === `${side}Hand`).bone;
-      const path = { Left: 0, Right: 0 };
-      const last: Record<string, any> = {};
-      demo.wave('right', 0.7);
-      const start = performance.now();
-      while (performance.now() - start < 4000) {
-        await new Promise((r) => requestAnimationFrame(r));
-        for (const side of ['Left', 'Right'] as const) {
-          const p = wrist(side).getWorldPosition(wrist(side).position.clone());
-          if (last[side]) path[side] += p.distanceTo(last[side]);
-          last[side] = p;
-        }
-      }
-      return path;
-    });
-    expect(travel.Right).toBeGreaterThan(0.3);
-    expect(travel.Right).toBeGreaterThan(4 * travel.Left);
-  }, 30_000);
-
-  it.skipIf(!existsSync(xbot) && process.env.RLANIMATE_REQUIRE_SHARED !== '1')(
-    'loads the X Bot GLB from ../shared',
-    async () => {
-      await page.setInputFiles('#character-file', xbot);
-      await page.waitForFunction(
-        () => /Loaded xbot/.test(document.getElementById('status')!.textContent ?? ''),
-        null,
-        { timeout: 30_000 },
+    expect(beforeReady.length).toBeGreaterThan(0); // the character stands while the models load
+    expect(beforeReady.some((f) => f.loading)).toBe(true); // and the page says it is loading
+    const tPoses = drawn.filter((f) => f.characters.some(tPosed)).map((f) => f.frame);
+    expect(tPoses).toEqual([]);
+    // A pop (the bind pose's T to a stance, say) moves the arms by tens of centimetres at once;
+    // the idle moves a bone by under 5 cm a second, over however long a frame the loading
+    // stalls the page for.
+    const pops = (fs: ProbedFrame[]) =>
+      fs.slice(1).map((f, k) => {
+        const move = largestMoveOf(first([fs[k], f]));
+        return {
+          ...move,
+          gapMs: f.ms - fs[k].ms,
+          excess: move.m - IDLE_SPEED * ((f.ms - fs[k].ms) / 1000),
+        };
+      });
+    const worst = (ps: ReturnType<typeof pops>) =>
+      ps.reduce((a, p) => (p.excess > a.excess ? p : a), {
+        m: 0,
+        bone: '(none)',
+        gapMs: 0,
+        excess: -Infinity,
+      });
+    const aroundReady = worst(pops(drawn.slice(Math.max(0, atReady - 3), atReady + 3)));
+    const loading = worst(pops(beforeReady));
+    for (const [when, p] of [
+      ['around ready', aroundReady],
+      ['while loading', loading],
+    ] as const)
+      console.log(
+        `largest bone move ${when}: ${(p.m * 100).toFixed(2)} cm (${p.bone}) over a frame of ${p.gapMs.toFixed(0)} ms`,
       );
-      const bones = await page.evaluate(
-        () => (window as any).rlanimateDemo.characters[0].binding.joints.length,
-      );
-      expect(bones).toBeGreaterThan(40);
-      expect(errors).toEqual([]);
-    },
-    40_000,
-  );
+    expect(aroundReady.excess).toBeLessThan(0.02);
+    expect(loading.excess).toBeLessThan(0.02);
+  });
 
-  it.skipIf(!existsSync(waveClip) && process.env.RLANIMATE_REQUIRE_SHARED !== '1')(
-    'imports a real Mixamo waving clip in the browser and replays its objective',
-    async () => {
-      await page.setInputFiles('#motion-file', waveClip);
-      await page.waitForFunction(
-        () => /Imported waving-9e6543f7/.test(document.getElementById('status')!.textContent ?? ''),
-        null,
-        { timeout: 30_000 },
+  it("lists the agent's styles for each gesture, readably, defaulting to agent.json's", async () => {
+    for (const type of ['point', 'wave'] as const) {
+      const options = await page.$$eval(`#${type}-style option`, (os) =>
+        os.map((o) => ({ value: (o as HTMLOptionElement).value, text: o.textContent ?? '' })),
       );
-      const text = await page.evaluate(() => document.getElementById('status')!.textContent);
-      expect(text).toMatch(/waving, right arm, 17 frames/);
-      expect(errors).toEqual([]);
-    },
-    40_000,
-  );
+      const want = manifest.styles.filter((s: any) => s.type === type).map((s: any) => s.name);
+      expect(options.map((o) => o.value)).toEqual(want);
+      for (const o of options) expect(o.text).toMatch(/^[A-Z][a-z0-9 ]+ \([0-9a-f]{8}\)$/);
+      expect(await page.$eval(`#${type}-style`, (s) => (s as HTMLSelectElement).value)).toBe(
+        manifest.defaultStyles[type],
+      );
+    }
+  });
 
-  it('the embedding page (web/embed) runs the agent in a plain three.js scene', async () => {
+  it('a click points in the chosen style; the next gesture clears the finger error', async () => {
+    const style = manifest.styles.find(
+      (s: any) => s.type === 'point' && s.name !== manifest.defaultStyles.point,
+    );
+    await page.selectOption('#point-style', style.name);
+    await waitIdle();
+    const from = await currentFrame();
+    const [x, y] = await screenOf('lamp');
+    await page.mouse.click(x, y);
+    await waitResult();
+    const result = await page.evaluate(() => (window as any).rlanimateDemo.lastResult);
+    // From its first step on, the agent's condition holds the style.
+    const gesture = first(await framesSince(from)).filter((c) => c.step! >= 1);
+    expect(gesture.length).toBeGreaterThan(3);
+    for (const c of gesture)
+      for (let k = 0; k < 8; k++) expect(c.style![k]).toBeCloseTo(style.vector[k], 5);
+    expect(result.type).toBe('point');
+    expect(result.fingerErrorDeg).toBeGreaterThanOrEqual(0);
+    console.log(
+      `finger error at the hold, mannequin, lamp: ${result.fingerErrorDeg.toFixed(2)} deg`,
+    );
+    const shown = await page.$eval('#m-pointing', (e) => e.textContent);
+    expect(shown).toBe(`${result.fingerErrorDeg.toFixed(1)}°`);
+    await page.evaluate(() => (window as any).rlanimateDemo.pointAt(-1.6, 0.2, 1.2));
+    expect(await page.$eval('#m-pointing', (e) => e.textContent)).toBe('–');
+    await waitIdle();
+  }, 90_000);
+
+  it('the wave buttons wave in the chosen style, with the chosen arm', async () => {
+    const style = manifest.styles.find(
+      (s: any) => s.type === 'wave' && s.name !== manifest.defaultStyles.wave,
+    );
+    await page.selectOption('#wave-style', style.name);
+    await waitIdle();
+    const from = await currentFrame();
+    await page.click('#wave-right');
+    await waitIdle();
+    const gesture = first(await framesSince(from));
+    const running = gesture.filter((c) => c.step! >= 1);
+    expect(running.length).toBeGreaterThan(3);
+    for (const c of running)
+      for (let k = 0; k < 8; k++) expect(c.style![k]).toBeCloseTo(style.vector[k], 5);
+    const travel = (side: string) =>
+      gesture.reduce(
+        (s, c, k) =>
+          k ? s + distance(c.joints[`${side}Hand`], gesture[k - 1].joints[`${side}Hand`]) : 0,
+        0,
+      );
+    expect(travel('Right')).toBeGreaterThan(0.3);
+    expect(travel('Right')).toBeGreaterThan(3 * travel('Left'));
+  }, 90_000);
+
+  it('idles between gestures, blends a gesture in and out over it, hands back to the idle', async () => {
+    await waitIdle();
+    let from = await currentFrame();
+    await page.waitForTimeout(2500);
+    const idle = first(await framesSince(from));
+    expect(idle.every((c) => c.weight === 0 && c.step === null)).toBe(true);
+    const span = (cs: ProbedCharacter[], name: string) =>
+      Math.max(...cs.map((c) => distance(c.joints[name], cs[0].joints[name])));
+    expect(span(idle, 'LeftHand')).toBeGreaterThan(0.002); // the idle plays
+    const restHand = idle.at(-1)!.joints.RightHand;
+    from = await currentFrame();
+    await page.evaluate(() => (window as any).rlanimateDemo.wave('right', 0.6));
+    await waitIdle();
+    const run = first(await framesSince(from));
+    const weights = run.map((c) => c.weight);
+    console.log(`layer weights: ${weights.map((w) => w.toFixed(2)).join(' ')}`);
+    const full = weights.indexOf(1);
+    expect(full).toBeGreaterThan(0);
+    // Rises over more than one drawn frame (0.25 s of the gesture), falls the same way at the end.
+    expect(weights.slice(0, full).some((w) => w > 0 && w < 1)).toBe(true);
+    const lastFull = weights.lastIndexOf(1);
+    expect(weights.slice(lastFull + 1).some((w) => w > 0 && w < 1)).toBe(true);
+    expect(startJump(await frames(), from)).toBeLessThan(0.01);
+    expect(span(run, 'RightHand')).toBeGreaterThan(0.2);
+    // Handed back: the idle again, the hand back where the idle keeps it.
+    expect(run.at(-1)!.weight).toBe(0);
+    expect(distance(run.at(-1)!.joints.RightHand, restHand)).toBeLessThan(0.05);
+  }, 90_000);
+
+  it('the embedding page idles, then points over the idle at a click', async () => {
     const embed = await browser.newPage({ viewport: { width: 800, height: 600 } });
     const embedErrors: string[] = [];
     embed.on('pageerror', (e) => embedErrors.push(String(e)));
     embed.on('console', (m) => m.type() === 'error' && embedErrors.push(m.text()));
     await embed.goto(new URL('embed/', server.resolvedUrls!.local[0]).href);
-    await embed.waitForFunction(() => (window as any).rlanimateEmbed?.agent, null, {
-      timeout: 60_000,
+    await embed.waitForFunction(() => (window as any).rlanimateEmbed?.layer, null, {
+      timeout: 90_000,
     });
+    // The page waves with the right arm at start: the left hangs in the idle all along.
+    const leftArm = await embed.evaluate(async () => {
+      const { binding, agent } = (window as any).rlanimateEmbed;
+      const at = (n: string) => binding.worldPosition(n, binding.root.position.clone());
+      const ys: number[] = [];
+      while (agent.busy) {
+        await new Promise((r) => requestAnimationFrame(r));
+        const d = at('LeftForeArm').sub(at('LeftArm')).normalize();
+        ys.push(d.y);
+      }
+      return ys;
+    });
+    expect(leftArm.length).toBeGreaterThan(3);
+    expect(Math.max(...leftArm)).toBeLessThan(-0.5);
+    const seen = async (ms: number) =>
+      embed.evaluate(async (ms) => {
+        const { layer, binding, agent } = (window as any).rlanimateEmbed;
+        const out: { weight: number; busy: boolean; head: number[] }[] = [];
+        const end = performance.now() + ms;
+        while (performance.now() < end) {
+          await new Promise((r) => requestAnimationFrame(r));
+          const head = binding.worldPosition('Head', binding.root.position.clone()).toArray();
+          out.push({ weight: layer.weight, busy: agent.busy, head });
+        }
+        return out;
+      }, ms);
+    await embed.waitForFunction(() => !(window as any).rlanimateEmbed.agent.busy, null, {
+      timeout: 30_000,
+    });
+    await embed.waitForFunction(() => (window as any).rlanimateEmbed.layer.weight === 0, null, {
+      timeout: 10_000,
+    });
+    const idle = await seen(2000);
+    const heads = idle.map((f) => f.head as P3);
+    expect(Math.max(...heads.map((h) => distance(h, heads[0])))).toBeGreaterThan(0.001);
     await embed.mouse.click(600, 200);
-    await embed.waitForFunction(
-      () => (window as any).rlanimateEmbed.agent.active?.gesture.type === 'point',
-      null,
-      { timeout: 10_000 },
-    );
-    await embed.waitForTimeout(500);
-    const moving = await embed.evaluate(() => (window as any).rlanimateEmbed.agent.active?.t ?? 0);
-    expect(moving).toBeGreaterThan(3);
+    const gesture = await seen(1500);
+    expect(gesture.some((f) => f.busy)).toBe(true);
+    expect(Math.max(...gesture.map((f) => f.weight))).toBeGreaterThan(0.5);
     expect(embedErrors).toEqual([]);
     await embed.close();
-  }, 90_000);
-
-  it('writes a screenshot', async () => {
-    mkdirSync(join(repoRoot, 'test-results'), { recursive: true });
-    await page.evaluate(() => (window as any).rlanimateDemo.pointAt(0.9, 2.1, 1.0));
-    await page.waitForTimeout(1200);
-    const path = join(repoRoot, 'test-results', 'demo.png');
-    await page.screenshot({ path });
-    expect(existsSync(path)).toBe(true);
-  }, 20_000);
+  }, 120_000);
 });

@@ -1,9 +1,9 @@
 // Type-checked by tests/ts/package.test.ts against the built package (dist/lib), as an app would.
-import { AgentPool, MixamoBinding, canonicalRig, urlReader, type GestureEnd } from 'rlanimate';
+import { AgentPool, MixamoBinding, canonicalRig, defaultModels, type GestureEnd } from 'rlanimate';
 import { Scene } from 'three';
 
 export async function embed(scene: Scene): Promise<(dt: number) => Promise<void>> {
-  const pool = await AgentPool.load(urlReader('/models/'), canonicalRig, { aimCorrection: true });
+  const pool = await AgentPool.load(defaultModels(), canonicalRig, { aimCorrection: true });
   const agent = pool.agents[0];
   const binding = new MixamoBinding(canonicalRig, scene);
   agent.onEnd((e: GestureEnd) => console.log(e.gesture.type, e.frames));

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rlanimate import metrics
+from rlanimate import metrics, penetration, swings
 
 REPO = Path(__file__).resolve().parents[2]
 CLI = REPO / "bin" / "rlanimate.mjs"
@@ -50,16 +50,17 @@ def test_metrics_command_matches_python(tmp_path, seed):
     assert got["score"] == pytest.approx(metrics.score(gen, ref), rel=1e-9)
     assert got["smoothness"] == pytest.approx(metrics.smoothness(gen, ref), rel=1e-9)
     assert got["jerk"] == pytest.approx(metrics.wrist_jerk(gen), rel=1e-9)
-    assert got["pointingErrorDeg"] == pytest.approx(metrics.pointing_error_deg(gen, target, arm), rel=1e-9)
     assert got["scoreWithoutPenalty"] == pytest.approx(metrics.score_without_penalty(gen, ref), rel=1e-9)
     assert got["meanJointErrorCm"] == pytest.approx(metrics.mean_joint_error_cm(gen, ref), rel=1e-9)
     assert got["maxJointStepM"] == pytest.approx(metrics.max_joint_step_m(gen), rel=1e-9)
-    assert got["torsoPenetrationM"] == pytest.approx(metrics.torso_penetration_m(gen), rel=1e-9, abs=1e-12)
+    assert got["torsoPenetrationM"] == pytest.approx(
+        penetration.torso_penetration_m(gen), rel=1e-9, abs=1e-12
+    )
     assert got["fingerErrorDeg"] == pytest.approx(metrics.finger_error_deg(gen, tips, target, arm), rel=1e-9)
     for name, x in (("gen", gen), ("ref", ref)):
-        swings = metrics.wave_swings(x, arm)
-        assert got["waveSwings"][name]["reversals"] == swings.reversals
-        assert got["waveSwings"][name]["raisedFrames"] == swings.raised_frames
+        turns = swings.wave_swings(x, arm)
+        assert got["waveSwings"][name]["reversals"] == turns.reversals
+        assert got["waveSwings"][name]["raisedFrames"] == turns.raised_frames
         assert got["waveSwings"][name]["amplitudeDeg"] == pytest.approx(
-            swings.amplitude_deg, rel=1e-9, abs=1e-12
+            turns.amplitude_deg, rel=1e-9, abs=1e-12
         )

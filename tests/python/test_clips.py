@@ -7,7 +7,15 @@ import pytest
 import torch
 
 from rlanimate import metrics
-from rlanimate.clips import ClipError, clip_actions, clip_objective, clip_positions, load_clip, load_dataset
+from rlanimate.clips import (
+    ClipError,
+    clip_actions,
+    clip_fingertips,
+    clip_objective,
+    clip_positions,
+    load_clip,
+    load_dataset,
+)
 from rlanimate.codec import fitted_codec
 from rlanimate.rig import load_rig
 
@@ -41,16 +49,22 @@ def test_clip_tensors(procedural_dataset):
         assert torch.isfinite(clip_positions(clip, RIG)).all()
 
 
-def test_pointing_clips_point(procedural_dataset):
+def test_pointing_clips_aim_the_hand_at_their_targets(procedural_dataset):
+    # The generator aims the hand's line (wrist to index base) and keeps the index finger
+    # straight, 13 to 15 degrees off that line: at the apex of every clip its visible finger misses
+    # the target by that bend, not more (as it would in transit) nor less.
     data = load_dataset(procedural_dataset, RIG)
     errors = [
-        metrics.pointing_error_deg(
-            clip_positions(c, RIG).numpy(), np.array(c.label["target"]), c.label["arm"]
+        metrics.finger_error_deg(
+            clip_positions(c, RIG).numpy(),
+            clip_fingertips(c, RIG).numpy(),
+            np.array(c.label["target"]),
+            c.label["arm"],
         )
         for c in data.train + data.test
         if c.type == "point"
     ]
-    assert np.median(errors) < 3
+    assert 13 < min(errors) and max(errors) < 15
 
 
 @pytest.mark.parametrize(

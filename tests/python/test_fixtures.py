@@ -6,7 +6,7 @@ import torch
 from conftest import load_fixture
 from scipy.signal import savgol_coeffs
 
-from rlanimate import metrics, objective, quat
+from rlanimate import metrics, objective, penetration, quat, swings
 from rlanimate.codec import default_codec, pose_from_action
 from rlanimate.description import description_from_local
 from rlanimate.fk import fk
@@ -118,31 +118,31 @@ def test_metrics(case):
     assert np.linalg.norm(gen[at["frame"]] - gen[at["frame"] - 1], axis=-1)[at["joint"]] == pytest.approx(
         step.step_m, abs=1e-9
     )
-    got = metrics.torso_penetration(gen)
+    got = penetration.torso_penetration(gen)
     want = case["torsoPenetration"]
     assert got.depth_m == pytest.approx(want["depthM"], rel=1e-6, abs=1e-6)
     assert overlap_at(gen, want["frame"], want["arm"], want["limb"]) == pytest.approx(
         overlap_at(gen, got.frame, got.arm, got.limb), abs=1e-9
     )
     for arm in ("left", "right"):
-        check_swings(metrics.wave_swings(gen, arm), case["waveSwings"][arm])
+        check_swings(swings.wave_swings(gen, arm), case["waveSwings"][arm])
 
 
 def overlap_at(x: np.ndarray, frame: int, arm: str, limb: str) -> float:
     """TORSO_RADIUS_M + r_limb - d at one frame, arm and limb, from torso_penetration's definition."""
-    _, start, end, radius = next(m for m in metrics.LIMBS if m[0] == limb)
+    _, start, end, radius = next(m for m in penetration.LIMBS if m[0] == limb)
     s = metrics.SIDE[arm]
     neck = (x[frame, 0] + x[frame, 5]) / 2
-    d = metrics.segment_distance(np.zeros(3), neck, x[frame, s + start], x[frame, s + end])
-    return metrics.TORSO_RADIUS_M + radius - float(d)
+    d = penetration.segment_distance(np.zeros(3), neck, x[frame, s + start], x[frame, s + end])
+    return penetration.TORSO_RADIUS_M + radius - float(d)
 
 
-def check_penetration(got: metrics.TorsoPenetration, want: dict) -> None:
+def check_penetration(got: penetration.TorsoPenetration, want: dict) -> None:
     assert (got.frame, got.arm, got.limb) == (want["frame"], want["arm"], want["limb"])
     assert got.depth_m == pytest.approx(want["depthM"], rel=1e-6, abs=1e-6)
 
 
-def check_swings(got: metrics.WaveSwings, want: dict) -> None:
+def check_swings(got: swings.WaveSwings, want: dict) -> None:
     assert (got.reversals, got.raised_frames) == (want["reversals"], want["raisedFrames"])
     assert got.amplitude_deg == pytest.approx(want["amplitudeDeg"], rel=1e-6, abs=1e-6)
 
@@ -161,24 +161,15 @@ def test_metrics_known_answers():
     assert ident["meanJointErrorCm"] == 0.0
 
 
-@pytest.mark.parametrize("case", MET["pointing"], ids=lambda c: c["name"])
-def test_pointing(case):
-    x = np.array(case["positions"])
-    assert metrics.apex_frame(x, case["arm"]) == case["apexFrame"]
-    assert metrics.pointing_error_deg(x, np.array(case["target"]), case["arm"]) == pytest.approx(
-        case["errorDeg"], rel=1e-6
-    )
-
-
 def test_apex_is_the_hold_not_the_farthest_sweep():
-    case = next(c for c in MET["pointing"] if "hold" in c)
+    case = next(c for c in MET["finger"] if "hold" in c)
     x = np.array(case["positions"])
     first, last = case["hold"]
     index = metrics.SIDE[case["arm"]] + metrics.INDEX
     reach = np.linalg.norm(x[:, index] - x[0, index], axis=-1)
     assert not first <= int(reach.argmax()) <= last  # the case is what it says: it sweeps past
     assert first + 2 <= metrics.apex_frame(x, case["arm"]) <= last - 2
-    assert case["errorDeg"] == pytest.approx(5.0, abs=1e-9)  # its target is 5 degrees off the hold's ray
+    assert case["known"] == 5.0  # its target is 5 degrees off the finger at the hold
 
 
 def test_savgol_fixture_is_scipys():
@@ -186,25 +177,28 @@ def test_savgol_fixture_is_scipys():
 
 
 def test_motion_metric_constants_are_the_fixtures():
-    for name, value in MET["constants"].items():
-        assert getattr(metrics, name) == value, name
+    here = {name: getattr(swings, name) for name in ("SWING_MIN_DEG", "RAISED_ELEVATION")}
+    here |= {
+        name: getattr(penetration, name) for name in ("TORSO_RADIUS_M", "FOREARM_RADIUS_M", "HAND_RADIUS_M")
+    }
+    assert here == MET["constants"]
 
 
 @pytest.mark.parametrize("case", MET["segments"], ids=lambda c: c["name"])
 def test_segment_distance(case):
     p1, q1, p2, q2 = (np.array(v, dtype=np.float64) for v in case["segments"])
-    d = float(metrics.segment_distance(p1, q1, p2, q2))
+    d = float(penetration.segment_distance(p1, q1, p2, q2))
     assert d == pytest.approx(case["distance"], rel=1e-6, abs=1e-6)
     assert d == pytest.approx(case["known"], abs=1e-9)
     # Nor on which segment comes first or which way either runs (to 1e-9 m for the nearly
     # parallel pair, which is taken as parallel: its ends differ by 1e-9 m in their distance).
-    assert float(metrics.segment_distance(q2, p2, q1, p1)) == pytest.approx(d, abs=2e-9)
+    assert float(penetration.segment_distance(q2, p2, q1, p1)) == pytest.approx(d, abs=2e-9)
 
 
 def test_segment_distance_is_batched():
     cases = MET["segments"]
     ends = [np.array([c["segments"][k] for c in cases], dtype=np.float64) for k in range(4)]
-    np.testing.assert_allclose(metrics.segment_distance(*ends), [c["known"] for c in cases], atol=1e-9)
+    np.testing.assert_allclose(penetration.segment_distance(*ends), [c["known"] for c in cases], atol=1e-9)
 
 
 @pytest.mark.parametrize("case", MET["steps"], ids=lambda c: c["name"])
@@ -221,7 +215,7 @@ def test_max_joint_step(case):
 
 @pytest.mark.parametrize("case", MET["swings"], ids=lambda c: c["name"])
 def test_wave_swings(case):
-    got = metrics.wave_swings(np.array(case["positions"]), case["arm"])
+    got = swings.wave_swings(np.array(case["positions"]), case["arm"])
     check_swings(got, case)
     known = case["known"]
     assert (got.reversals, got.raised_frames) == (known["reversals"], known["raisedFrames"])
@@ -231,27 +225,27 @@ def test_wave_swings(case):
 def test_a_wave_of_three_swings_swings_at_least_twice_and_a_still_arm_does_not():
     by_name = {c["name"]: c for c in MET["swings"]}
     assert (
-        metrics.wave_swings(np.array(by_name["three swings of 40 degrees"]["positions"]), "right").reversals
+        swings.wave_swings(np.array(by_name["three swings of 40 degrees"]["positions"]), "right").reversals
         >= 4
     )
-    still = metrics.wave_swings(np.array(by_name["still raised arm"]["positions"]), "left")
+    still = swings.wave_swings(np.array(by_name["still raised arm"]["positions"]), "left")
     assert still.reversals == 0 and still.raised_frames == 22
 
 
 def test_turning_points_hysteresis():
     # Up 10, down 10, up 7.9 then down 20: the 7.9 rise is no turn; the first rise only sets the way.
     path = np.array([0.0, 10.0, 0.0, 7.9, -12.1, 0.0])
-    assert metrics.turning_points(path, 8.0) == [10.0, -12.1]
-    assert metrics.turning_points(np.array([0.0, 8.0, 0.0]), 8.0) == [8.0]  # "at least" the stroke
-    assert metrics.turning_points(np.array([]), 8.0) == []
+    assert swings.turning_points(path, 8.0) == [10.0, -12.1]
+    assert swings.turning_points(np.array([0.0, 8.0, 0.0]), 8.0) == [8.0]  # "at least" the stroke
+    assert swings.turning_points(np.array([]), 8.0) == []
 
 
 @pytest.mark.parametrize("case", MET["penetration"], ids=lambda c: c["name"])
 def test_torso_penetration(case):
     x = np.array(case["positions"])
-    got = metrics.torso_penetration(x)
+    got = penetration.torso_penetration(x)
     check_penetration(got, case)
-    assert metrics.torso_penetration_m(x) == got.depth_m
+    assert penetration.torso_penetration_m(x) == got.depth_m
     known = case["known"]
     assert got.depth_m == pytest.approx(known["depthM"], abs=1e-12)
     if "frame" in known:
@@ -265,7 +259,3 @@ def test_finger_error(case):
     err = metrics.finger_error_deg(x, tips, target, case["arm"])
     assert err == pytest.approx(case["errorDeg"], rel=1e-6)
     assert err == pytest.approx(case["known"], abs=1e-9)
-    # The wrist-to-index-base line misses the same target by the finger's bend and more.
-    hand_line = metrics.pointing_error_deg(x, target, case["arm"])
-    assert hand_line == pytest.approx(case["pointingErrorDeg"], rel=1e-6)
-    assert abs(hand_line - err) > 2.0

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rlanimate import metrics
+from rlanimate import metrics, penetration, swings
 from rlanimate.metrics import MetricInputError
 
 GOOD = np.ones((12, 10, 3))
@@ -27,13 +27,6 @@ def test_bad_sequences(gen, ref, message):
         metrics.smoothness(gen, ref)
 
 
-def test_bad_pointing_input():
-    with pytest.raises(MetricInputError, match="arm"):
-        metrics.pointing_error_deg(GOOD, np.zeros(3), "middle")
-    with pytest.raises(MetricInputError, match="three finite"):
-        metrics.pointing_error_deg(GOOD, np.array([0, np.nan, 0]), "left")
-
-
 @pytest.mark.parametrize(
     ("call", "message"),
     [
@@ -42,15 +35,15 @@ def test_bad_pointing_input():
         (lambda: metrics.mean_joint_error_cm(GOOD, np.full((12, 10, 3), np.nan)), "ref: frame 0 holds NaN"),
         (lambda: metrics.max_joint_step(np.ones((1, 10, 3))), "at least 2 frames, got 1"),
         (lambda: metrics.max_joint_step_m(np.ones((5, 10, 2))), r"shape \[frames\]\[10\]\[3\]"),
-        (lambda: metrics.wave_swings(GOOD, "middle"), "arm must be 'left' or 'right'"),
-        (lambda: metrics.wave_swings(np.ones((0, 10, 3)), "left"), "at least 1 frames, got 0"),
+        (lambda: swings.wave_swings(GOOD, "middle"), "arm must be 'left' or 'right'"),
+        (lambda: swings.wave_swings(np.ones((0, 10, 3)), "left"), "at least 1 frames, got 0"),
         (
-            lambda: metrics.torso_penetration(
+            lambda: penetration.torso_penetration(
                 np.where(np.arange(360).reshape(12, 10, 3) == 100, np.inf, 1.0)
             ),
             "frame 3 holds NaN or Infinity",
         ),
-        (lambda: metrics.torso_penetration_m(np.ones((4, 3))), r"shape \[frames\]\[10\]\[3\]"),
+        (lambda: penetration.torso_penetration_m(np.ones((4, 3))), r"shape \[frames\]\[10\]\[3\]"),
     ],
 )
 def test_bad_input_to_the_motion_metrics(call, message):

@@ -234,19 +234,27 @@ def test_pose_terms_compare_each_pose_with_its_own_frame(procedural_dataset, tmp
     assert float(shifted[0]) > 10 * float(own[0]) and float(shifted[1]) > float(own[1])
 
 
-def test_the_beta_is_centred_on_the_start_pose():
+def test_the_beta_holds_the_start_pose_where_its_gate_is_open():
     agent = Agent(TINY, "rlanimate", ["a"])
-    torch.nn.init.zeros_(agent.animation.net[-1].weight)
-    torch.nn.init.zeros_(agent.animation.net[-1].bias)
+    last = agent.animation.net[-1]
+    torch.nn.init.zeros_(last.weight)
+    torch.nn.init.zeros_(last.bias)
     start = torch.rand(3, 45, generator=torch.Generator().manual_seed(6)) * 0.9 + 0.05
     state = BehaviourState(
         torch.randn(3, TINY.task_size),
         torch.randn(3, TINY.behaviour_size),
         torch.randn(3, TINY.stochastic_size),
     )
-    beta = agent.animation(state, start)
-    torch.testing.assert_close(beta.mean, start, atol=1e-6, rtol=0)
-    assert float(beta.alpha.min()) >= 1.0 and float(beta.beta.min()) >= 1.0
+    with torch.no_grad():
+        last.bias[90:] = 30.0  # the gate open: the mean is the start pose
+        beta = agent.animation(state, start)
+        torch.testing.assert_close(beta.mean, start, atol=1e-6, rtol=0)
+        assert float(beta.alpha.min()) >= 1.0 and float(beta.beta.min()) >= 1.0
+        last.bias[90:] = -30.0  # closed: the network's own pose (delta = 0: the middle of each range)
+        last.bias[:45] = 0.0
+        torch.testing.assert_close(
+            agent.animation(state, start).mean, torch.full((3, 45), 0.5), atol=1e-6, rtol=0
+        )
 
 
 def test_evaluation_and_export_use_the_averaged_weights(procedural_dataset, tmp_path):

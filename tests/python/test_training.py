@@ -250,3 +250,27 @@ def test_report_writes_tables_figures_and_duration_curve(procedural_dataset, tmp
     write_report([result, other], tmp_path / "two", procedural_dataset)
     text = (tmp_path / "two" / "report.md").read_text()
     assert "| rlanimate (both, run) |" in text and "| rlanimate (both, other) |" in text
+
+
+def test_report_scores_exported_runs_with_the_typescript_eval(procedural_dataset, tmp_path):
+    from rlanimate.real_clips import evaluate_real, real_tables
+    from rlanimate.report import evaluate_run, write_report
+
+    train_mod.train(procedural_dataset, tmp_path / "run", tiny(epochs=1), progress=False, eval_every=0)
+    real = evaluate_real([tmp_path / "run"], procedural_dataset)
+    for split in ("test", "seen"):
+        block = real[split]
+        agent = block["agents"][str(tmp_path / "run")]
+        assert agent["split"] == split and "agent" in agent["portrayals"]
+        assert {"nearest training clip", "first frame held", "best training clip"} <= set(
+            block["baselines"]["portrayals"]
+        )
+        assert np.isfinite(agent["means"]["agent"]["both"]["score"])
+    lines = real_tables(real, {str(tmp_path / "run"): "tiny"})
+    assert any(line.startswith("| tiny: agent | point |") for line in lines)
+    assert any(line.startswith("| first frame held | wave |") for line in lines)
+    result = evaluate_run(tmp_path / "run", procedural_dataset)
+    write_report([result], tmp_path / "out", procedural_dataset, real, tmp_path / "results.md")
+    text = (tmp_path / "results.md").read_text()
+    assert "Real clips, test split" in text and "(out/figure4.png)" in text
+    assert json.loads((tmp_path / "out" / "metrics.json").read_text())["real"]["seen"]["baselines"]

@@ -60,22 +60,8 @@ describe('rlanimate metrics', () => {
     expect(out.torsoPenetrationM).toBeGreaterThanOrEqual(0);
     expect(['forearm', 'hand']).toContain(out.torsoPenetrationAt.limb);
   });
-  it('adds the pointing error with --target and --arm', () => {
-    const r = cli(
-      'metrics',
-      '--gen',
-      file('g.json', seq(20)),
-      '--ref',
-      file('r.json', seq(20)),
-      '--target=1,0.4,2',
-      '--arm',
-      'left',
-    );
-    expect(r.status).toBe(0);
-    expect(JSON.parse(r.stdout).pointingErrorDeg).toBeGreaterThan(0);
-  });
   const fx = loadFixture('metrics.json');
-  const finger = (fx.finger as any[]).find((c) => c.arm === 'right');
+  const finger = (fx.finger as any[]).find((c) => c.hold !== undefined);
   it("adds both sequences' wave swings with --arm", () => {
     const wave = (fx.swings as any[]).find((c) => c.name === 'three swings of 40 degrees');
     const still = wave.positions.map(() => wave.positions[0]); // the arm hanging throughout
@@ -102,7 +88,6 @@ describe('rlanimate metrics', () => {
     expect(r.status).toBe(0);
     const out = JSON.parse(r.stdout);
     expect(out.fingerErrorDeg).toBeCloseTo(finger.known, 9); // 5 degrees off the finger
-    expect(out.pointingErrorDeg).toBeCloseTo(finger.pointingErrorDeg, 9);
   });
   it.each([
     [
@@ -110,6 +95,7 @@ describe('rlanimate metrics', () => {
       () => ['--tips', file('tips.json', finger.tips)],
       /--tips needs --target/,
     ],
+    ['a target without tips', () => ['--target=1,0,1'], /--target needs --tips/],
     [
       'tips of the wrong shape',
       () => ['--target=1,0,1', '--tips', file('bad-tips.json', finger.positions)],
@@ -151,14 +137,18 @@ describe('rlanimate metrics', () => {
     expect(r.stderr).toMatch(message);
   });
   it('a bad --target or --arm is named', () => {
-    const base = ['metrics', '--gen', file('g.json', seq(20)), '--ref', file('r.json', seq(20))];
+    const tips = seq(20).map((frame) => [frame[4], frame[9]].map(([x, y, z]) => [x, y - 0.09, z]));
+    const base = [
+      ...['metrics', '--gen', file('g.json', seq(20)), '--ref', file('r.json', seq(20))],
+      ...['--tips', file('tips20.json', tips)],
+    ];
     expect(cli(...base, '--target=1,2', '--arm', 'left').stderr).toMatch(
       /--target: expected three numbers/,
     );
     expect(cli(...base, '--target=1,2,3', '--arm', 'middle').stderr).toMatch(
       /--arm must be left or right/,
     );
-    expect(cli(...base, '--target=1,2,3').status).toBe(2);
+    expect(cli(...base, '--target=1,2,3').stderr).toMatch(/--target needs --arm/);
   });
 });
 

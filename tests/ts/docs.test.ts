@@ -104,8 +104,10 @@ describe(DOC, () => {
   it('has a complete example: the default agent, a Mixamo character, click-to-point', () => {
     expect(example, 'a ```ts example block').not.toBeNull();
     expect(example).toMatch(/from 'rlanimate'/);
-    expect(example).toMatch(/AgentPool\.load\(urlReader\('\/models\/'\)/);
-    expect(existsSync(join(repoRoot, 'public/models/agent.json'))).toBe(true); // served at /models/
+    expect(example).toMatch(/AgentPool\.load\(defaultModels\(\)/);
+    for (const file of ['agent.json', 'step.onnx'])
+      // what defaultModels() reads
+      expect(existsSync(join(repoRoot, 'public/models', file)), file).toBe(true);
     expect(example).toMatch(/new MixamoBinding\(/);
     expect(example).toMatch(/addEventListener\('click'/);
     expect(example).toMatch(/\.point\(/);

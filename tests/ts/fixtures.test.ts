@@ -30,7 +30,6 @@ import {
   maxJointStep,
   maxJointStepM,
   meanJointErrorCm,
-  pointingErrorDeg,
   savgolCoefficients,
   savgolFilter,
   score,
@@ -180,19 +179,6 @@ describe('metrics.json', () => {
     expectRelClose(scoreWithoutPenalty(gen, ref), 100 - e, 1e-9, 'no penalty');
     expectRelClose(meanJointErrorCm(gen, ref), 5 * Math.sqrt(3), 1e-9, 'joint error');
   });
-  it.each((fx.pointing as any[]).map((c: any): [string, any] => [c.name, c]))(
-    'pointing error: %s',
-    (_a, c: any) => {
-      const x = toSequence(c.positions, 'positions');
-      expect(apexFrame(x, c.arm)).toBe(c.apexFrame);
-      expectRelClose(pointingErrorDeg(x, c.target, c.arm), c.errorDeg, 1e-6, 'error');
-      if (c.hold) {
-        // the apex is in the hold, not among the farther frames the hand sweeps through first
-        expect(apexFrame(x, c.arm)).toBeGreaterThanOrEqual(c.hold[0] + 2);
-        expect(apexFrame(x, c.arm)).toBeLessThanOrEqual(c.hold[1] - 2);
-      }
-    },
-  );
 });
 
 describe('metrics.json: the metrics beside the score', () => {
@@ -263,10 +249,11 @@ describe('metrics.json: the metrics beside the score', () => {
       const err = fingerErrorDeg(x, tips, c.target, c.arm);
       expectRelClose(err, c.errorDeg, 1e-6, 'error');
       expectClose([err], [c.known], 1e-9, 'known error');
-      // the wrist-to-index-base line misses the same target by the finger's bend and more
-      const handLine = pointingErrorDeg(x, c.target, c.arm);
-      expectRelClose(handLine, c.pointingErrorDeg, 1e-6, 'hand-line error');
-      expect(Math.abs(handLine - err)).toBeGreaterThan(2);
+      if (c.hold) {
+        // the apex is in the hold, not among the farther frames the hand sweeps through first
+        expect(apexFrame(x, c.arm)).toBeGreaterThanOrEqual(c.hold[0] + 2);
+        expect(apexFrame(x, c.arm)).toBeLessThanOrEqual(c.hold[1] - 2);
+      }
     },
   );
 });

@@ -143,9 +143,14 @@ describe('rlanimate generate', () => {
       /exaggeration must be a number in \[0, 1\]/,
     ],
     [['--type', 'wave', '--out', join(dir, 'x.fbx')], /write \.json \(a clip\), \.glb/],
-  ])('%j exits 2 with a clear message', (args, message) => {
+    [
+      ['--type', 'wave', '--out', join(dir, 'missing', 'w.glb')],
+      /--out .*missing\/w\.glb: there is no folder .*missing$/,
+    ],
+  ])('%j exits 2 with one line naming the problem', (args, message) => {
     const r = cli(...(args as string[]));
     expect(r.status).toBe(2);
-    expect(r.stderr).toMatch(message);
+    expect(r.stderr.trim().split('\n')).toHaveLength(1);
+    expect(r.stderr.trim()).toMatch(message);
   });
 });

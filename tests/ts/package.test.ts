@@ -1,42 +1,177 @@
 /**
- * The npm package as an application gets it (npm run build:lib, which scripts/test.sh runs
- * first): typed ES modules in dist/lib that import in Node, keep three and onnxruntime-web
- * external, keep Node's modules out of the browser entry, and type-check an embedding.
+ * The npm package as an application gets it: `npm pack` (of dist/lib, which scripts/test.sh
+ * builds first), installed offline into an empty Vite project (vite, three, onnxruntime-web and
+ * tsx linked from this repository's node_modules), built with Vite, and run in Node from there,
+ * outside the repository: the default agent points, and the command line finds it. Then the
+ * built modules' imports, and an embedding type-checked against the declarations.
  */
-import { spawnSync } from 'node:child_process';
-import { existsSync, readFileSync } from 'node:fs';
+import { spawnSync, type SpawnSyncReturns } from 'node:child_process';
+import {
+  cpSync,
+  existsSync,
+  mkdtempSync,
+  readFileSync,
+  readdirSync,
+  rmSync,
+  writeFileSync,
+} from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { pathToFileURL } from 'node:url';
-import { describe, expect, it } from 'vitest';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { preview } from 'vite';
+import { chromiumMissing, closePreview, launchChromium } from '../browser/chromium.ts';
 import { repoRoot } from './helpers.ts';
 
 const lib = join(repoRoot, 'dist/lib');
+const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
+const work = mkdtempSync(join(tmpdir(), 'rlanimate-package-'));
+const app = join(work, 'app');
+/** What the application installs beside the package, from this repository. */
+const LINKED = ['vite', 'three', 'onnxruntime-web', 'tsx'];
 
-describe('the built package (dist/lib)', () => {
-  it('exists (run npm run build:lib)', () => {
-    expect(existsSync(join(lib, 'rlanimate.js')), `${lib}/rlanimate.js`).toBe(true);
-  });
-  it('imports in Node and runs the agent and the importer from the bundle', async () => {
-    const pkg = await import(pathToFileURL(join(lib, 'rlanimate.js')).href);
-    const node = await import(pathToFileURL(join(lib, 'node.js')).href);
-    const pool = await pkg.AgentPool.load(
-      node.directoryReader(join(repoRoot, 'tests/fixtures/agent-tiny')),
-      pkg.canonicalRig,
+interface Packed {
+  filename: string;
+  size: number;
+  unpackedSize: number;
+  entryCount: number;
+  files: { path: string }[];
+}
+
+const run = (command: string, args: string[], cwd = app) =>
+  spawnSync(command, args, { cwd, encoding: 'utf8' });
+const expectOk = (r: SpawnSyncReturns<string>) => expect(r.status, r.stderr + r.stdout).toBe(0);
+const cli = (...args: string[]) =>
+  run('node', ['node_modules/rlanimate/bin/rlanimate.mjs', ...args]);
+
+describe('the packed package, installed into an empty Vite project', () => {
+  let packed: Packed;
+  beforeAll(() => {
+    expect(existsSync(join(lib, 'rlanimate.js')), `${lib} (run npm run build:lib)`).toBe(true);
+    const pack = run('npm', ['pack', '--json', '--pack-destination', work], repoRoot);
+    expectOk(pack);
+    packed = (JSON.parse(pack.stdout) as Packed[])[0];
+    cpSync(join(repoRoot, 'tests/package/app'), app, { recursive: true });
+    writeFileSync(
+      join(app, 'package.json'),
+      JSON.stringify({ name: 'rlanimate-app', private: true, type: 'module' }),
     );
-    pool.agents[0].wave({ arm: 'left', exaggeration: 0.5, frames: 3 });
-    await pool.step();
-    expect(pool.agents[0].pose.every(Number.isFinite)).toBe(true);
-    expect(typeof pkg.importFile).toBe('function');
-    expect(typeof pkg.MixamoBinding).toBe('function');
+    // --ignore-scripts: a linked folder's own build scripts are not the application's to run.
+    expectOk(
+      run('npm', [
+        'install',
+        '--offline',
+        '--ignore-scripts',
+        '--no-audit',
+        '--no-fund',
+        join(work, packed.filename),
+        ...LINKED.map((p) => join(repoRoot, 'node_modules', p)),
+      ]),
+    );
+    expectOk(run('node', ['node_modules/vite/bin/vite.js', 'build', '--logLevel', 'warn']));
+  }, 240_000);
+  afterAll(() => rmSync(work, { recursive: true, force: true }));
+
+  it('holds the library, the command line and the default agent (agent.json, step.onnx), and no demo build', () => {
+    const files = packed.files.map((f) => f.path);
+    console.log(
+      `npm pack: ${(packed.size / 1e6).toFixed(2)} MB packed, ${(packed.unpackedSize / 1e6).toFixed(2)} MB unpacked, ${packed.entryCount} files`,
+    );
+    for (const f of ['dist/lib/rlanimate.js', 'dist/lib/node.js', 'bin/rlanimate.mjs'])
+      expect(files).toContain(f);
+    expect(files.filter((f) => f.startsWith('public/'))).toEqual([
+      'public/models/agent.json',
+      'public/models/step.onnx',
+    ]);
+    expect(files.filter((f) => f.startsWith('dist/web') || f.endsWith('.wasm'))).toEqual([]);
+    expect(packed.size).toBeLessThan(5e6);
   });
-  it('leaves three and onnxruntime-web to the application and Node modules out of the browser entry', () => {
+
+  it("the application's Vite build carries agent.json, step.onnx and the plain wasm runtime", () => {
+    const assets = readdirSync(join(app, 'dist/assets'));
+    const named = (pattern: RegExp) => assets.filter((f) => pattern.test(f));
+    expect(named(/^agent-[\w-]+\.json$/)).toHaveLength(1);
+    expect(named(/\.onnx$/)).toEqual(named(/^step-[\w-]+\.onnx$/));
+    expect(named(/\.onnx$/)).toHaveLength(1);
+    expect(named(/\.wasm$/)).toEqual(named(/^ort-wasm-simd-threaded-[\w-]+\.wasm$/)); // no .jsep
+    expect(named(/\.wasm$/)).toHaveLength(1);
+  }, 120_000);
+
+  it("the application's build points in Chromium, with the default agent fetched beside it", async (ctx) => {
+    const missing = chromiumMissing();
+    if (missing && !mustRun) ctx.skip(`the built page runs in Chromium: ${missing}`);
+    const server = await preview({
+      root: app,
+      configFile: false,
+      preview: { port: 0, host: '127.0.0.1' },
+      logLevel: 'error',
+    });
+    const browser = await launchChromium();
+    try {
+      const page = await browser.newPage();
+      const fetched: string[] = [];
+      page.on('request', (r) => fetched.push(new URL(r.url()).pathname.split('/').pop()!));
+      await page.goto(server.resolvedUrls!.local[0]);
+      await page.waitForFunction(() => (globalThis as any).rlanimateApp, null, { timeout: 60_000 });
+      const got = await page.evaluate(() => (globalThis as any).rlanimateApp);
+      expect(got).toMatchObject({ fused: true, steps: 20 });
+      expect(got.moved).toBeGreaterThan(0.05);
+      // Vite's names, less their 8-character hashes: the default agent and the plain wasm alone.
+      const unhashed = fetched
+        .filter((f) => /\.(json|onnx|wasm)$/.test(f))
+        .map((f) => f.replace(/-[\w-]{8}(\.\w+)$/, '$1'));
+      expect(unhashed.sort()).toEqual(['agent.json', 'ort-wasm-simd-threaded.wasm', 'step.onnx']);
+    } finally {
+      await browser.close();
+      await closePreview(server);
+    }
+  }, 120_000);
+
+  it('in Node, loads the default agent from the installed package and points with it', () => {
+    const r = run('node', ['point.mjs']);
+    expectOk(r);
+    const got = JSON.parse(r.stdout);
+    console.log(
+      `default agent from the package: ${got.arm} arm, the finger ${got.restDeg.toFixed(1)} deg off the target at rest, ${got.closestDeg.toFixed(1)} deg at its closest (${got.steps} steps, no aim correction)`,
+    );
+    expect(got.fused).toBe(true);
+    expect(got.steps).toBeGreaterThan(10);
+    expect(got.moved).toBeGreaterThan(0.1); // the pose changes
+    expect(got.restDeg - got.closestDeg).toBeGreaterThan(45); // the finger turns to the target
+    expect(got.closestDeg).toBeLessThan(30);
+  }, 60_000);
+
+  it("runs generate and bench outside the repository, on the package's default agent", () => {
+    const g = cli(
+      'generate',
+      '--type',
+      'point',
+      '--target=0.8,0.4,1.5',
+      '--frames',
+      '20',
+      '--out',
+      'p.json',
+    );
+    expectOk(g);
+    expect(JSON.parse(readFileSync(join(app, 'p.json'), 'utf8')).rotations).toHaveLength(20);
+    const b = cli('bench', '--runs', '10', '--json');
+    expectOk(b);
+    const bench = JSON.parse(b.stdout);
+    expect(Object.keys(bench.agentStep)).toEqual(['1', '8', '64']);
+    expect(bench.agentStepThreeFiles).toBeNull(); // the package ships step.onnx alone
+  }, 120_000);
+});
+
+describe('the built modules (dist/lib)', () => {
+  it('leave three and onnxruntime-web (its wasm-only build) to the application, and Node modules out of the browser entry', () => {
     const code = readFileSync(join(lib, 'rlanimate.js'), 'utf8');
     expect(code).toMatch(/from "three"/);
-    expect(code).toMatch(/from "onnxruntime-web"/);
+    expect(code).toMatch(/from "onnxruntime-web\/wasm"/);
+    expect(code).not.toMatch(/from "onnxruntime-web"/);
     expect(code).not.toMatch(/["']node:/);
     expect(code).not.toMatch(/class Matrix4|InferenceSession\s*=/); // not bundled
+    expect(code).not.toMatch(/@vite-ignore/); // the application's bundler copies the default agent
   });
-  it('type-checks an embedding against the declarations', () => {
+  it('type-check an embedding against the declarations', () => {
     const r = spawnSync('npx', ['tsc', '-p', 'tests/package/tsconfig.json'], {
       cwd: repoRoot,
       encoding: 'utf8',

@@ -13,7 +13,7 @@ import { score } from '../../src/metrics/metrics.ts';
 import { canonicalRig as rig, describeLocalPose, fkRig } from '../../src/rig/index.ts';
 import { idleStance, loadTiny, tinyDir } from './tinyAgent.ts';
 
-const models = (batch?: number) => loadModels(directoryReader(tinyDir), rig, batch);
+const models = (batch?: number) => loadModels(directoryReader(tinyDir), rig, { batch });
 const maxDiff = (a: ArrayLike<number>, b: ArrayLike<number>) =>
   Math.max(...Array.from(a, (v, k) => Math.abs(v - b[k])));
 const styleB = [0.0178971, -0.2128694]; // tiny-point-b in agent.json
@@ -151,6 +151,23 @@ describe('fitStyle', () => {
     expect(score(again.positions, reference)).toBeCloseTo(fit.score, 5); // another batch: float32 rounding
     expect(await fitStyle(m, rig, clip, { seed: 7 })).toEqual(fit);
     expect((await fitStyle(m, rig, clip, { seed: 8 })).vector).not.toEqual(fit.vector);
+  });
+
+  it('reports its progress after each round and waits for what the report returns', async () => {
+    const clip = await clipInStyle([0.6, 0.35]);
+    const m = await models();
+    const seen: string[] = [];
+    const fit = await fitStyle(m, rig, clip, {
+      seed: 7,
+      generations: 2,
+      onProgress: async (done, total) => {
+        seen.push(`${done}/${total}`);
+        await new Promise((r) => setTimeout(r, 5));
+        seen.push(`after ${done}`);
+      },
+    });
+    expect(seen).toEqual(['1/3', 'after 1', '2/3', 'after 2', '3/3', 'after 3']);
+    expect(fit).toEqual(await fitStyle(m, rig, clip, { seed: 7, generations: 2 }));
   });
 
   it('refuses a clip whose type has no known style, and a bad search size', async () => {

@@ -81,16 +81,20 @@ def export(
 
 
 def read_evaluations(paths: list[Path]) -> dict:
-    """`rlanimate eval --json` outputs, keyed by the split each evaluated."""
+    """`rlanimate eval --json` outputs, keyed by the split each evaluated, and `rlanimate probe
+    --json`'s, as "probe"."""
     out: dict = {}
     for path in paths:
         try:
             result = json.loads(path.read_text())
         except (OSError, json.JSONDecodeError) as e:
             raise ValueError(f"{path}: not a readable evaluation ({e})") from None
+        if isinstance(result, dict) and "pointing" in result and "waves" in result:
+            out["probe"] = result
+            continue
         split = result.get("split") if isinstance(result, dict) else None
         if not split:
-            raise ValueError(f"{path}: not the output of `rlanimate eval --json` (no split)")
+            raise ValueError(f"{path}: not the output of `rlanimate eval --json` or `rlanimate probe --json`")
         out[split] = result
     return out
 

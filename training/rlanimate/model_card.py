@@ -44,6 +44,35 @@ def eval_tables(evaluation: dict) -> list[str]:
     return lines
 
 
+def probe_lines(probe: dict | None) -> list[str]:
+    if not probe:
+        return []
+    a = probe["pointingAll"]
+    per_style = ", ".join(f"{p['style']} {p['medianDeg']:.1f}" for p in probe["pointing"])
+    reversals = min((w["reversals"] for w in probe["waves"]), default=None)
+    weakest = min(probe["waves"], key=lambda w: w["reversals"]) if probe["waves"] else None
+    waving = sum(w["reversals"] >= 4 for w in probe["waves"])
+    lines = [
+        f"## Where no clip says what to do (`{probe.get('command', 'npx rlanimate probe --models public/models --json')}`)",
+        "",
+        f"- Pointing at {a['targets']} random targets from the rest pose, aim correction off: median finger error "
+        f"{a['medianDeg']:.1f}°; {a['near']} nearer than 0.7 m: {a['nearMedianDeg']:.1f}°. Per style: {per_style}.",
+    ]
+    if weakest is not None:
+        lines.append(
+            f"- Waves at exaggerations 0, 0.5 and 1 with each arm in every style: {waving} of {len(probe['waves'])} "
+            f"swing side to side at least twice (4 reversals); the fewest reversals, {reversals}, are "
+            f"{weakest['style']}'s, {weakest['arm']} arm, exaggeration {weakest['exaggeration']}."
+        )
+    for scale in sorted({d["scale"] for d in probe["durations"]}):
+        rows = [d for d in probe["durations"] if d["scale"] == scale]
+        lines.append(
+            f"- At {scale}x length: largest joint step {max(d['maxJointStepM'] for d in rows):.3f} m, "
+            f"deepest torso penetration {100 * max(d['torsoPenetrationM'] for d in rows):.1f} cm."
+        )
+    return lines + [""]
+
+
 def model_card(m: dict) -> str:
     t = m["training"]
     if not t.get("data"):
@@ -79,4 +108,5 @@ def model_card(m: dict) -> str:
         "",
     ]
     lines += eval_tables(m["evaluation"])
+    lines += probe_lines(m["evaluation"].get("probe"))
     return "\n".join(lines)

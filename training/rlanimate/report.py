@@ -2,13 +2,15 @@
 and on the seen clips, Figure 4 (score per epoch), and the duration-flexibility curve, written to
 one folder as report.md, metrics.json and PNG figures.
 
-Run: python -m rlanimate.report --data data/procedural --runs runs/A [runs/B ...] --out reports/NAME
+Run: python -m rlanimate.report --data data/mixamo --runs runs/A [runs/B ...] --out reports/NAME
+     [--markdown FILE] [--real-clips]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -22,6 +24,7 @@ from .atomic import atomic_write  # noqa: E402
 from .checkpoint import load_run  # noqa: E402
 from .clips import load_dataset  # noqa: E402
 from .evaluation import Portrayer, evaluate_clips  # noqa: E402
+from .real_clips import evaluate_real, real_tables  # noqa: E402
 from .train import training_clips  # noqa: E402
 
 SCALES = [round(s, 2) for s in np.arange(0.4, 1.51, 0.1)]
@@ -87,8 +90,12 @@ def _label(results: list[dict]) -> None:
         r["label"] = name if names.count(name) == 1 else f"{name[:-1]}, {Path(r['run']).name})"
 
 
-def write_report(results: list[dict], out: Path, data_dir: Path) -> None:
+def write_report(
+    results: list[dict], out: Path, data_dir: Path, real: dict | None = None, markdown: Path | None = None
+) -> None:
     out.mkdir(parents=True, exist_ok=True)
+    markdown = markdown or out / "report.md"
+    figures = Path(os.path.relpath(out, markdown.parent))
     _label(results)
     head = "| agent | wave score | wave smooth. | point score | point smooth. | both score | both smooth. | median finger error (deg) | wrist jerk (m/s³) |\n|---|---|---|---|---|---|---|---|---|"
     lines = [f"# RLAnimate evaluation: {data_dir}", "", "## Table 3, held-out test set", "", head]
@@ -114,9 +121,23 @@ def write_report(results: list[dict], out: Path, data_dir: Path) -> None:
             if rng
             else f"- {r['label']}: below {THRESHOLD} at every scale"
         )
-    lines += ["", "![Figure 4](figure4.png)", "", "![Duration](duration.png)", ""]
-    atomic_write(out / "report.md", "\n".join(lines))
-    atomic_write(out / "metrics.json", json.dumps({"data": str(data_dir), "runs": results}, indent=1) + "\n")
+    if real is not None:
+        lines += [
+            "",
+            '## Real clips: agents and baselines (`rlanimate eval`, docs/contract.md "Evaluation")',
+            "",
+        ]
+        lines += real_tables(real, {r["run"]: r["label"] for r in results})
+    lines += [
+        "",
+        f"![Figure 4]({figures / 'figure4.png'})",
+        "",
+        f"![Duration]({figures / 'duration.png'})",
+        "",
+    ]
+    atomic_write(markdown, "\n".join(lines))
+    record = {"data": str(data_dir), "runs": results, **({"real": real} if real is not None else {})}
+    atomic_write(out / "metrics.json", json.dumps(record, indent=1) + "\n")
 
     fig, ax = plt.subplots(figsize=(6, 3.5))
     for r in results:
@@ -156,14 +177,21 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--data", type=Path, required=True)
     p.add_argument("--runs", type=Path, nargs="+", required=True)
-    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--out", type=Path, required=True, help="the folder for metrics.json and the figures")
+    p.add_argument("--markdown", type=Path, help="where the report goes (default: OUT/report.md)")
+    p.add_argument(
+        "--real-clips",
+        action="store_true",
+        help="also score each run, exported, with `rlanimate eval` on the test and seen splits, baselines beside",
+    )
     args = p.parse_args(argv)
     try:
         results = [evaluate_run(run, args.data) for run in args.runs]
+        real = evaluate_real(args.runs, args.data) if args.real_clips else None
     except (ValueError, OSError) as e:
         print(f"rlanimate.report: {e}", file=sys.stderr)
         return 2
-    write_report(results, args.out, args.data)
+    write_report(results, args.out, args.data, real, args.markdown)
     print(json.dumps({"out": str(args.out), "test": {r["run"]: r["test"].get("both") for r in results}}))
     return 0
 

@@ -1,0 +1,236 @@
+/**
+ * The built demo in Debian's Chromium given files: a Mixamo idle clip played and gestured over, a
+ * style imported from a Mixamo pointing clip, files it cannot use, and the finger error on a
+ * loaded X Bot against the test's own measurement. A screenshot is written to
+ * test-results/demo.png.
+ */
+import { existsSync, mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { repoRoot } from '../ts/helpers.ts';
+import { mixamo } from '../ts/mixamoData.ts';
+import {
+  DemoSession,
+  idleClip,
+  noShared,
+  pointClip,
+  shippedManifest,
+  skipDemo,
+  skipReason,
+  xbot,
+} from './demoPage.ts';
+import { angleDeg, first, largestMove, startJump, sub, tPosed } from './demoProbe.ts';
+
+if (skipDemo) console.warn(`skipping browser tests: ${skipReason}`);
+else if (noShared) console.warn(`skipping the demo's tests of Mixamo files: ${mixamo} not found`);
+
+describe.skipIf(skipDemo)('demo in Chromium', () => {
+  let page: Page;
+  const demo = new DemoSession();
+  const { errors, frames, framesSince, currentFrame, statusText, screenOf, waitIdle, waitResult } =
+    demo;
+  const manifest = shippedManifest();
+
+  beforeAll(async () => {
+    await demo.open();
+    ({ page } = demo);
+  }, 120_000);
+
+  afterAll(() => demo.close());
+
+  it.skipIf(noShared)(
+    'plays a Mixamo idle clip, and gestures start from its pose',
+    async () => {
+      await page.setInputFiles('#idle-file', idleClip);
+      await page.waitForFunction(
+        () =>
+          /Idling with idle-4fd14041/.test(document.getElementById('status')!.textContent ?? ''),
+        null,
+        { timeout: 60_000 },
+      );
+      expect(await page.$eval('#idle-name', (e) => e.textContent)).toBe('idle-4fd14041.fbx');
+      await page.waitForTimeout(1500); // the fade from the procedural idle
+      let from = await currentFrame();
+      await page.waitForTimeout(2000);
+      const idle = first(await framesSince(from));
+      expect(largestMove(idle)).toBeGreaterThan(0.0005);
+      expect(idle.some(tPosed)).toBe(false);
+      // At the call, the agent takes the pose on screen (the idle's), not its rest pose: the
+      // arms' local rotations (which folding the hips leaves alone) of its start pose against the
+      // bones read back just before, and against agent.json's rest pose.
+      from = await currentFrame();
+      const start = await page.evaluate(() => {
+        const demo = (window as any).rlanimateDemo;
+        const c = demo.characters[0];
+        const agent = demo.agent.agents[0];
+        const shown = c.layer.shownPose();
+        demo.pointAt(0.9, 2.1, 1.0);
+        const joints = ['LeftArm', 'LeftForeArm', 'RightArm', 'RightForeArm', 'Head'].map((n) =>
+          c.rig.index(n),
+        );
+        const angle = (a: ArrayLike<number>, b: ArrayLike<number>) =>
+          Math.max(
+            ...joints.map((j: number) => {
+              let dot = 0;
+              for (let k = 0; k < 4; k++) dot += a[j * 4 + k] * b[j * 4 + k];
+              return (2 * Math.acos(Math.min(1, Math.abs(dot))) * 180) / Math.PI;
+            }),
+          );
+        return {
+          fromShown: angle(agent.displayPose, shown),
+          fromRest: angle(agent.displayPose, demo.agent.restPose),
+        };
+      });
+      console.log(
+        `start pose: ${start.fromShown.toFixed(3)} deg from the pose shown, ${start.fromRest.toFixed(1)} deg from the rest pose`,
+      );
+      expect(start.fromShown).toBeLessThan(0.01);
+      expect(start.fromRest).toBeGreaterThan(3);
+      await waitIdle();
+      const run = first(await framesSince(from));
+      expect(startJump(await frames(), from)).toBeLessThan(0.01);
+      expect(Math.max(...run.map((c) => c.weight))).toBe(1);
+      expect(run.at(-1)!.weight).toBe(0);
+      expect(errors).toEqual([]);
+    },
+    120_000,
+  );
+
+  it.skipIf(noShared)(
+    "imports a Mixamo pointing clip's style, shows the fit, and a click points in it",
+    async () => {
+      await page.setInputFiles('#motion-file', pointClip);
+      await page.waitForFunction(
+        () => !(document.getElementById('fit-progress') as HTMLProgressElement).hidden,
+        null,
+        { timeout: 60_000 },
+      );
+      const t0 = Date.now();
+      await page.waitForFunction(
+        () =>
+          /Imported pointing-b3654212/.test(document.getElementById('status')!.textContent ?? ''),
+        null,
+        { timeout: 120_000 },
+      );
+      console.log(`style fit in the browser: ${Date.now() - t0} ms; ${await statusText()}`);
+      const name = 'imported: pointing-b3654212.fbx';
+      expect(await page.$eval('#point-style', (s) => (s as HTMLSelectElement).value)).toBe(name);
+      expect(await page.$eval('#fit-progress', (e) => (e as HTMLElement).hidden)).toBe(true);
+      const fit = Number(await page.$eval('#m-fit', (e) => e.textContent));
+      expect(fit).toBeGreaterThan(0);
+      expect(await statusText()).toContain(`score ${fit.toFixed(2)}`);
+      const vector: number[] = await page.evaluate(
+        (n) => Array.from((window as any).rlanimateDemo.agent.styleTable.vector('point', n)),
+        name,
+      );
+      const known = manifest.styles.map((s: any) => s.vector);
+      expect(known.some((v: number[]) => v.every((x, k) => Math.abs(x - vector[k]) < 1e-6))).toBe(
+        false,
+      );
+      await waitIdle(); // the replay of the clip in its style
+      const from = await currentFrame();
+      const [x, y] = await screenOf('red box');
+      await page.mouse.click(x, y);
+      await waitResult();
+      const running = first(await framesSince(from)).filter((c) => c.step! >= 1);
+      expect(running.length).toBeGreaterThan(3);
+      for (const c of running)
+        for (let k = 0; k < 8; k++) expect(c.style![k]).toBeCloseTo(vector[k], 5);
+      expect(errors).toEqual([]);
+    },
+    240_000,
+  );
+
+  it("shows the importer's reason for a file it cannot import, and adds nothing", async () => {
+    const before = await page.$$eval('#point-style option', (os) => os.length);
+    await page.setInputFiles('#motion-file', {
+      name: 'broken.fbx',
+      mimeType: 'application/octet-stream',
+      buffer: Buffer.from('Kaydara FBX Binary  \0\x1a\0 this is not an FBX file at all'),
+    });
+    await page.waitForFunction(
+      () =>
+        /broken\.fbx could not be imported: \w+/.test(
+          document.getElementById('status')!.textContent ?? '',
+        ),
+      null,
+      { timeout: 30_000 },
+    );
+    console.log(await statusText());
+    expect(await page.$eval('#status', (e) => e.classList.contains('error'))).toBe(true);
+    expect(await page.$$eval('#point-style option', (os) => os.length)).toBe(before);
+  });
+
+  it('a character file it cannot use leaves the scene as it was', async () => {
+    const label = await page.evaluate(() => (window as any).rlanimateDemo.characters[0].label);
+    await page.setInputFiles('#character-file', {
+      name: 'truncated.glb',
+      mimeType: 'model/gltf-binary',
+      buffer: Buffer.from('glTF\x02\0\0\0\xff\xff\0\0'),
+    });
+    await page.waitForFunction(
+      () => /truncated\.glb/.test(document.getElementById('status')!.textContent ?? ''),
+      null,
+      { timeout: 30_000 },
+    );
+    const after = await page.evaluate(() => {
+      const demo = (window as any).rlanimateDemo;
+      return { label: demo.characters[0].label, models: demo.characters[0].holder.children.length };
+    });
+    expect(after).toEqual({ label, models: 1 });
+  });
+
+  it.skipIf(noShared)(
+    "on a loaded X Bot the panel's finger error is the one its own bones show (within 1 degree)",
+    async () => {
+      await page.setInputFiles('#character-file', xbot);
+      await page.waitForFunction(
+        () => /Loaded xbot/.test(document.getElementById('status')!.textContent ?? ''),
+        null,
+        { timeout: 60_000 },
+      );
+      await waitIdle();
+      const from = await currentFrame();
+      const [x, y] = await screenOf('lamp');
+      await page.mouse.click(x, y);
+      await waitResult();
+      const result = await page.evaluate(() => (window as any).rlanimateDemo.lastResult);
+      const drawn = (await framesSince(from)).filter((f) =>
+        f.characters[0]?.label.includes('xbot'),
+      );
+      expect(drawn.some((f) => tPosed(f.characters[0]))).toBe(false);
+      // The test's own measurement: at the drawn frame nearest the hold, the X Bot's Index1 to
+      // Index4 bones against the clicked point (the marker).
+      const side = result.arm === 'left' ? 'Left' : 'Right';
+      const apex = result.finger.apexStep;
+      const holding = drawn.filter((f) => f.characters[0].step !== null);
+      const nearest = holding.reduce((best, f) =>
+        Math.abs(f.characters[0].step! - apex) <= Math.abs(best.characters[0].step! - apex)
+          ? f
+          : best,
+      );
+      const bones = nearest.characters[0].joints;
+      const base = bones[`${side}HandIndex1`];
+      const measured = angleDeg(sub(bones[`${side}HandIndex4`], base), sub(nearest.marker!, base));
+      const panel = Number(
+        (await page.$eval('#m-pointing', (e) => e.textContent))!.replace('°', ''),
+      );
+      console.log(
+        `X Bot, lamp: panel ${panel.toFixed(1)} deg, the test's measurement ${measured.toFixed(2)} deg (step ${nearest.characters[0].step}, apex ${apex})`,
+      );
+      expect(Math.abs(panel - measured)).toBeLessThan(1);
+      expect(errors).toEqual([]);
+    },
+    120_000,
+  );
+
+  it('writes a screenshot', async () => {
+    mkdirSync(join(repoRoot, 'test-results'), { recursive: true });
+    await page.evaluate(() => (window as any).rlanimateDemo.pointAt(0.9, 2.1, 1.0));
+    await page.waitForTimeout(1500);
+    const path = join(repoRoot, 'test-results', 'demo.png');
+    await page.screenshot({ path });
+    expect(existsSync(path)).toBe(true);
+  }, 20_000);
+});

@@ -1,0 +1,101 @@
+/**
+ * The built demo (dist/web) open in Chromium for the demo's browser tests, with the frame probe
+ * installed; what the tests read from the page and wait for; when they are skipped; and the
+ * Mixamo files they give the demo.
+ */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import type { Browser, Page } from 'playwright-core';
+import type { PreviewServer } from 'vite';
+import { repoRoot } from '../ts/helpers.ts';
+import { haveShared, mixamo, requireShared } from '../ts/mixamoData.ts';
+import { CHROMIUM, browserMissing, closePreview, launchChromium, previewDemo } from './chromium.ts';
+import { PROBED, installProbe, type ProbedFrame } from './demoProbe.ts';
+
+const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
+/** Chromium or the demo's build is missing, and CI does not require the tests. */
+export const skipDemo = browserMissing() !== null && !mustRun;
+/** ../shared/mixamo is missing, and nothing requires it. */
+export const noShared = !haveShared && !requireShared;
+export const skipReason = `needs ${CHROMIUM} and a built demo (npx vite build)`;
+
+export const pointClip = join(mixamo, 'point', 'pointing-b3654212.fbx');
+export const idleClip = join(mixamo, 'idle', 'idle-4fd14041.fbx');
+export const xbot = join(mixamo, 'characters', 'xbot-002f8d26.glb');
+
+/** The shipped agent's manifest, public/models/agent.json. */
+export const shippedManifest = () =>
+  JSON.parse(readFileSync(join(repoRoot, 'public/models/agent.json'), 'utf8'));
+
+/** The demo page, the browser and server it runs in, and what the tests read from it. */
+export class DemoSession {
+  server!: PreviewServer;
+  browser!: Browser;
+  page!: Page;
+  /** Milliseconds from navigation to the demo leaving its loading phase. */
+  readyMs = 0;
+  /** The page's console errors and uncaught exceptions. */
+  readonly errors: string[] = [];
+
+  /** Serves dist/web, opens the demo with the probe installed, and waits until it has loaded. */
+  async open(): Promise<void> {
+    this.server = await previewDemo();
+    const url = this.server.resolvedUrls!.local[0];
+    this.browser = await launchChromium();
+    const page = await this.browser.newPage({ viewport: { width: 1100, height: 700 } });
+    this.page = page;
+    page.on('console', (m) => {
+      if (m.type() === 'error') this.errors.push(m.text());
+    });
+    page.on('pageerror', (e) => this.errors.push(String(e)));
+    await page.addInitScript(installProbe, PROBED);
+    const start = Date.now();
+    await page.goto(url);
+    await page.waitForFunction(() => (window as any).rlanimateDemo?.phase !== 'loading', null, {
+      timeout: 90_000,
+    });
+    this.readyMs = Date.now() - start;
+  }
+
+  async close(): Promise<void> {
+    await this.browser?.close();
+    await closePreview(this.server);
+  }
+
+  readonly frames = (): Promise<ProbedFrame[]> =>
+    this.page.evaluate(() => (window as any).__frames);
+  /** The frames drawn after `frame`, once the probe has seen the latest. */
+  readonly framesSince = async (frame: number) => {
+    await this.page.waitForTimeout(400);
+    return (await this.frames()).filter((f) => f.frame > frame);
+  };
+  readonly currentFrame = (): Promise<number> =>
+    this.page.evaluate(() => (window as any).rlanimateDemo.frame);
+  readonly statusText = () =>
+    this.page.evaluate(() => document.getElementById('status')!.textContent ?? '');
+  /** The screen position of a scene object, for a real click. */
+  readonly screenOf = (name: string): Promise<[number, number]> =>
+    this.page.evaluate((n) => {
+      const demo = (window as any).rlanimateDemo;
+      const o = demo.scene.getObjectByName(n);
+      const p = o.getWorldPosition(o.position.clone()).project(demo.camera);
+      const r = document.getElementById('view')!.getBoundingClientRect();
+      return [r.left + ((p.x + 1) / 2) * r.width, r.top + ((1 - p.y) / 2) * r.height] as [
+        number,
+        number,
+      ];
+    }, name);
+  readonly waitIdle = () =>
+    this.page.waitForFunction(
+      () => {
+        const demo = (window as any).rlanimateDemo;
+        return !demo.agent.agents[0].busy && demo.characters[0].layer.weight === 0;
+      },
+      null,
+      { timeout: 30_000 },
+    );
+  readonly waitResult = () =>
+    this.page.waitForFunction(() => (window as any).rlanimateDemo.lastResult !== null, null, {
+      timeout: 60_000,
+    });
+}

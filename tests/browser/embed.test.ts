@@ -1,0 +1,93 @@
+/**
+ * The embedding page (web/embed/, built) in Chromium: the character stands on a floor, and a
+ * click answers on the page: a marker where the finger goes and a line saying so, or the reason
+ * a spot cannot be pointed at.
+ */
+import type { Browser, Page } from 'playwright-core';
+import type { PreviewServer } from 'vite';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { browserMissing, closePreview, launchChromium, previewDemo } from './chromium.ts';
+
+const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
+const missing = browserMissing();
+const skip = missing !== null && !mustRun;
+if (skip) console.warn(`skipping the embedding page's tests: ${missing}`);
+
+type P3 = [number, number, number];
+
+describe.skipIf(skip)('the embedding page', () => {
+  let server: PreviewServer;
+  let browser: Browser;
+  let page: Page;
+  const errors: string[] = [];
+
+  beforeAll(async () => {
+    server = await previewDemo();
+    browser = await launchChromium();
+    page = await browser.newPage({ viewport: { width: 800, height: 600 } });
+    page.on('pageerror', (e) => errors.push(String(e)));
+    page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+    await page.goto(new URL('embed/', server.resolvedUrls!.local[0]).href);
+    await page.waitForFunction(() => (window as any).rlanimateEmbed?.layer, null, {
+      timeout: 90_000,
+    });
+  }, 120_000);
+
+  afterAll(async () => {
+    await browser?.close();
+    await closePreview(server);
+  });
+
+  /** Clicks where the world point `p` is drawn; returns what the page shows after it. */
+  const clickAt = async (p: P3) => {
+    const [x, y] = await page.evaluate((p) => {
+      const { camera } = (window as any).rlanimateEmbed;
+      const v = camera.position
+        .clone()
+        .set(...p)
+        .project(camera);
+      return [((v.x + 1) / 2) * innerWidth, ((1 - v.y) / 2) * innerHeight];
+    }, p);
+    await page.mouse.click(x, y);
+    return page.evaluate(() => {
+      const { marker, agent } = (window as any).rlanimateEmbed;
+      return {
+        marker: marker.visible ? (marker.position.toArray() as P3) : null,
+        note: document.getElementById('note')!.textContent ?? '',
+        target: agent.active?.gesture.type === 'point' ? agent.active.gesture.target : null,
+      };
+    });
+  };
+
+  it('has a floor under the character', async () => {
+    const floors = await page.evaluate(
+      () =>
+        (window as any).rlanimateEmbed.scene.children.filter(
+          (o: any) =>
+            o.isMesh &&
+            o.geometry.type === 'PlaneGeometry' &&
+            Math.abs(o.position.y) < 1e-9 &&
+            Math.abs(o.rotation.x + Math.PI / 2) < 1e-9,
+        ).length,
+    );
+    expect(floors).toBe(1);
+  });
+
+  it('a click on the floor in front points there, with a marker and a line saying so', async () => {
+    const spot: P3 = [0.5, 0, 1.0];
+    const shown = await clickAt(spot);
+    console.log(`click on the floor at ${spot.join(', ')}: ${shown.note}`);
+    expect(shown.marker).not.toBeNull();
+    shown.marker!.forEach((v, k) => expect(Math.abs(v - spot[k])).toBeLessThan(0.02));
+    expect(shown.note).toMatch(/^Pointing at \(0\.5\d, -\d\.\d\d, 1\.0\d\) m from the hips$/);
+    expect(shown.target![2]).toBeCloseTo(shown.marker![2], 6);
+  });
+
+  it('a click on the floor behind the character says why it cannot point there', async () => {
+    const shown = await clickAt([0.3, 0, -1.5]);
+    console.log(`click on the floor behind: ${shown.note}`);
+    expect(shown.marker).toBeNull();
+    expect(shown.note).toMatch(/^point: the target is behind the character/);
+    expect(errors).toEqual([]);
+  });
+});

@@ -1,0 +1,58 @@
+/**
+ * ../shared/mixamo for the tests: whether it is there, whether CI requires it, and the dataset
+ * built from it by the CLI, once per version of the importer and the data code (cached under the
+ * system's temporary folder; built into a fresh folder and renamed, so parallel test files never
+ * read a half-written one).
+ */
+import { spawnSync } from 'node:child_process';
+import { createHash } from 'node:crypto';
+import { existsSync, mkdtempSync, readdirSync, readFileSync, renameSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { repoRoot } from './helpers.ts';
+
+export const mixamo = join(repoRoot, '..', 'shared', 'mixamo');
+export const requireShared = process.env.RLANIMATE_REQUIRE_SHARED === '1';
+export const haveShared = existsSync(mixamo);
+/** Run the real-data tests: where the data is, or where CI requires it (they then fail without it). */
+export const realData = haveShared || requireShared;
+
+function codeHash(): string {
+  const h = createHash('sha256');
+  for (const dir of ['src/import', 'src/data', 'src/data/procedural', 'src/rig']) {
+    const abs = join(repoRoot, dir);
+    for (const f of readdirSync(abs).sort())
+      if (f.endsWith('.ts')) h.update(f).update(readFileSync(join(abs, f)));
+  }
+  h.update(readFileSync(join(mixamo, 'SOURCES.tsv')));
+  return h.digest('hex').slice(0, 16);
+}
+
+/** The folder of `rlanimate dataset --source ../shared/mixamo` (seed 1), built on first use. */
+export function mixamoDataset(): string {
+  if (!haveShared) throw new Error(`RLANIMATE_REQUIRE_SHARED=1 but ${mixamo} is missing`);
+  const out = join(tmpdir(), `rlanimate-test-mixamo-${codeHash()}`);
+  if (existsSync(join(out, 'index.json'))) return out;
+  const building = join(mkdtempSync(join(tmpdir(), 'rlanimate-building-')), 'data');
+  const r = spawnSync(
+    'node',
+    [
+      join(repoRoot, 'bin/rlanimate.mjs'),
+      'dataset',
+      '--source',
+      mixamo,
+      '--out',
+      building,
+      '--no-contact-sheet',
+    ],
+    { encoding: 'utf8' },
+  );
+  if (r.status !== 0) throw new Error(`building the Mixamo dataset failed: ${r.stderr}`);
+  try {
+    renameSync(building, out);
+  } catch {
+    // Another test file built it meanwhile: use theirs.
+    rmSync(building, { recursive: true, force: true });
+  }
+  return out;
+}

@@ -1,0 +1,77 @@
+/**
+ * `rlanimate probe`: its targets (within the ranges, off the body, seeded), and the command on
+ * the tiny fixture agent (structure and determinism only: its numbers mean nothing).
+ */
+import { spawnSync } from 'node:child_process';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { probeTargets, PROBE_RANGES } from '../../src/eval/probe.ts';
+import { shoulderRestPosition } from '../../src/rig/objective.ts';
+import { canonicalRig as rig } from '../../src/rig/index.ts';
+import { repoRoot } from './helpers.ts';
+
+const cli = (...args: string[]) =>
+  spawnSync('node', [join(repoRoot, 'bin/rlanimate.mjs'), ...args], { encoding: 'utf8' });
+const tiny = join(repoRoot, 'tests/fixtures/agent-tiny');
+
+describe('probe targets', () => {
+  it('lie within the ranges from their shoulder, alternate arms, avoid the torso and repeat by seed', () => {
+    const targets = probeTargets(rig, 300, 3);
+    expect(targets.map((t) => t.arm).slice(0, 4)).toEqual(['left', 'right', 'left', 'right']);
+    for (const { arm, target, distance } of targets) {
+      const s = shoulderRestPosition(rig, arm);
+      const d = [target[0] - s[0], target[1] - s[1], target[2] - s[2]];
+      expect(Math.hypot(...d)).toBeCloseTo(distance, 9);
+      expect(distance).toBeGreaterThanOrEqual(PROBE_RANGES.distance[0] - 1e-6);
+      expect(distance).toBeLessThanOrEqual(PROBE_RANGES.distance[1] + 1e-6);
+      const elevation = (Math.asin(d[1] / distance) * 180) / Math.PI;
+      expect(elevation).toBeGreaterThanOrEqual(-30 - 1e-6);
+      expect(elevation).toBeLessThanOrEqual(60 + 1e-6);
+      // Off the body: well clear of the vertical line through the hips.
+      expect(Math.hypot(target[0], target[2]) > 0.2 || target[1] > 0.7 || target[1] < -0.2).toBe(
+        true,
+      );
+    }
+    expect(targets.filter((t) => t.distance < 0.7).length).toBeGreaterThan(20);
+    expect(probeTargets(rig, 50, 3)).toEqual(targets.slice(0, 50));
+    expect(probeTargets(rig, 50, 4)).not.toEqual(targets.slice(0, 50));
+  });
+});
+
+describe('rlanimate probe', () => {
+  it('reports every point style, every wave style, arm and exaggeration, and both lengths, the same twice', () => {
+    const a = cli('probe', '--models', tiny, '--targets', '12', '--json');
+    expect(a.status, a.stderr).toBe(0);
+    const r = JSON.parse(a.stdout);
+    expect(r.pointing.map((p: { style: string }) => p.style)).toEqual([
+      'tiny-point-a',
+      'tiny-point-b',
+    ]);
+    expect(
+      r.pointing.every(
+        (p: { targets: number; medianDeg: number }) =>
+          p.targets === 12 && p.medianDeg >= 0 && p.medianDeg <= 180,
+      ),
+    ).toBe(true);
+    expect(r.pointingAll.targets).toBe(24);
+    expect(r.waves).toHaveLength(1 * 2 * 3);
+    expect(r.durations.map((d: { scale: number }) => d.scale)).toEqual([
+      0.4, 0.4, 0.4, 1.5, 1.5, 1.5,
+    ]);
+    const b = cli('probe', '--models', tiny, '--targets', '12', '--json');
+    expect(b.stdout).toBe(a.stdout);
+  });
+
+  it('refuses bad input with one line and exit code 2', () => {
+    for (const [args, message] of [
+      [['probe'], 'usage: rlanimate probe'],
+      [['probe', '--models', tiny, '--targets', '0'], '--targets must be a positive integer'],
+      [['probe', '--models', '/nonexistent/models'], '--models /nonexistent/models'],
+    ] as const) {
+      const r = cli(...args);
+      expect(r.status).toBe(2);
+      expect(r.stderr).toContain(message);
+      expect(r.stderr.trim().split('\n')).toHaveLength(1);
+    }
+  });
+});
