@@ -5,6 +5,7 @@
 import { Vector3 } from 'three';
 import type { Clip } from '../src/data/clip.ts';
 import { positionsFromDescriptions } from '../src/data/clipPositions.ts';
+import { toHeadingFrame } from '../src/agent/turning.ts';
 import { proceduralDataset } from '../src/data/dataset.ts';
 import { SG_WINDOW, apexFrame, jitterMm } from '../src/metrics/index.ts';
 import type { Arm, Gesture } from '../src/rig/objective.ts';
@@ -46,6 +47,7 @@ export function pointAt(demo: DemoState, x: number, y: number, z: number): strin
       const g = gesturer(demo, c).point({
         target: c.toAgentFrame(world),
         arm: choice === 'auto' ? undefined : (choice as Arm),
+        turn: true, // a click behind the character, or far to its side, is turned to first
         frames: framesFor(demo, 'point'),
         style,
       });
@@ -129,9 +131,11 @@ export async function startReplay(demo: DemoState, given?: Clip, style?: string)
   const g = demo.replay.start(clip);
   const agent = gesturer(demo, demo.characters[0]);
   const { arm, frames, startPose } = g;
+  // The clip's target is in its character's own frame: from the way the agent faces now.
+  const heading = demo.pool.agents[demo.characters[0].agentIndex].heading;
   const started =
     g.type === 'point'
-      ? agent.point({ target: g.target, arm, frames, startPose, style })
+      ? agent.point({ target: toHeadingFrame(g.target, -heading), arm, frames, startPose, style })
       : agent.wave({ exaggeration: g.exaggeration, arm, frames, startPose, style });
   demo.replay.follow(started);
   demo.traces[0] = [];

@@ -12,6 +12,7 @@ import type { Rig } from '../rig/rig.ts';
 import type { ConditionLayout } from './condition.ts';
 import { checkStartPose, startAction } from './startPose.ts';
 import type { StyleTable } from './styles.ts';
+import { Turn, toHeadingFrame, turnFor } from './turning.ts';
 
 interface GestureOptions {
   frames?: number;
@@ -25,10 +26,15 @@ interface GestureOptions {
 }
 
 export interface PointOptions extends GestureOptions {
-  /** Root frame, metres. */
+  /** The embedder's root frame (the character's at heading 0), metres. */
   target: ArrayLike<number>;
   /** Defaults to the side the target is on (the character's left is +X). */
   arm?: Arm;
+  /**
+   * Whether a target more than TURN_THRESHOLD_DEG from ahead is turned to first (agent/turning.ts);
+   * false (the default) points from where the character faces and refuses a target behind it.
+   */
+  turn?: boolean;
 }
 
 export interface WaveOptions extends GestureOptions {
@@ -41,22 +47,30 @@ export interface WaveOptions extends GestureOptions {
  * (the character's left is +X); a target behind the character is refused.
  */
 export function pointGesture(rig: Rig, target: ArrayLike<number>, arm?: Arm): Gesture {
-  const t = target;
-  if (!t || t.length !== 3 || !Array.from(t).every(Number.isFinite))
-    throw new Error(
-      `point: target must be three finite numbers, not ${JSON.stringify(Array.from(t ?? []))}`,
-    );
+  const t = checkTarget(target);
   const side = arm ?? (t[0] >= 0 ? 'left' : 'right');
   if (pointDirection(rig, t, side)[2] < -0.35)
     throw new Error(
-      'point: the target is behind the character; turn the character to face it first',
+      'point: the target is behind the character; turn the character to face it first ' +
+        '(point with turn: true turns it)',
     );
   return { type: 'point', target: Array.from(t), arm: side };
 }
 
+function checkTarget(t: ArrayLike<number>): ArrayLike<number> {
+  if (!t || t.length !== 3 || !Array.from(t).every(Number.isFinite))
+    throw new Error(
+      `point: target must be three finite numbers, not ${JSON.stringify(Array.from(t ?? []))}`,
+    );
+  return t;
+}
+
 export interface GestureEnd {
   gesture: Gesture;
+  /** The gesture's own steps taken, the turn before a point apart. */
   frames: number;
+  /** The steps spent turning before a point (0 where it did not turn). */
+  turnFrames: number;
   interrupted: boolean;
 }
 
@@ -78,11 +92,16 @@ interface Pending {
   style: Float32Array;
   cues: Float64Array;
   startPose: Float64Array | null;
+  /** The heading a point is made from (turned to first where the agent faces elsewhere); null for a wave. */
+  heading: number | null;
 }
 
 export interface ActiveGesture extends Pending {
   /** Steps taken, 0..frames. */
   t: number;
+  /** Steps of the turn before the gesture (0 where none), and those taken. */
+  turnFrames: number;
+  turned: number;
 }
 
 export class GestureAgent {
@@ -97,6 +116,16 @@ export class GestureAgent {
   /** The current gesture's condition row c [C]. */
   readonly condition: Float32Array;
   active: ActiveGesture | null = null;
+  /**
+   * The yaw (radians about +Y) of the character's root from the embedder's root frame after the
+   * latest step, for the embedder (or MixamoBinding) to turn the character by. Continuous: a
+   * turn goes the short way round and the value is not wrapped.
+   */
+  heading = 0;
+  /** What a binding shows: `heading` between the last two steps, as displayPose. */
+  displayHeading = 0;
+  private previousHeading = 0;
+  private turn: Turn | null = null;
   private readonly previousPose: Float64Array;
   private readonly start = new Float32Array(45);
   /** The active gesture has not been stepped yet: its start and condition are still to be taken. */
@@ -117,13 +146,26 @@ export class GestureAgent {
     describeLocalPose(host.rig, this.pose, this.description);
   }
 
-  /** Points at a target (root frame, metres). Interrupts the current gesture unless queued. */
+  /**
+   * Points at a target (the embedder's root frame, metres), turning to it first where
+   * `options.turn` is set and it is far round. Interrupts the current gesture unless queued.
+   * The gesture's target is in the root frame of the heading it is made from.
+   */
   point(options: PointOptions, queue = false): Gesture {
+    const t = checkTarget(options.target);
+    // A queued point starts where the gestures before it leave the character facing.
+    const from = queue && this.active ? this.plannedHeading() : this.heading;
+    const here = toHeadingFrame(t, from);
+    const turn = options.turn === true ? turnFor(this.host.rig, here) : 0;
+    const heading = from + turn;
+    const arm = options.arm ?? (turn > 0 ? 'left' : turn < 0 ? 'right' : undefined);
+    const target = turn === 0 ? here : toHeadingFrame(t, heading);
     return this.begin(
-      pointGesture(this.host.rig, options.target, options.arm),
+      pointGesture(this.host.rig, target, arm),
       options.frames ?? this.host.defaultFrames.point,
       options,
       queue,
+      heading,
     );
   }
 
@@ -134,6 +176,7 @@ export class GestureAgent {
       options.frames ?? this.host.defaultFrames.wave,
       options,
       queue,
+      null,
     );
   }
 
@@ -147,6 +190,7 @@ export class GestureAgent {
   stop(): void {
     if (this.active) this.emit(this.active, true);
     this.active = null;
+    this.turn = null;
     this.queue = [];
   }
 
@@ -168,6 +212,7 @@ export class GestureAgent {
     frames: number,
     options: GestureOptions,
     queue: boolean,
+    heading: number | null,
   ): Gesture {
     if (!Number.isInteger(frames) || frames < 2 || frames > 3000)
       throw new Error(`frames must be an integer from 2 to 3000, not ${frames}`);
@@ -181,6 +226,7 @@ export class GestureAgent {
       cues: gestureCues(host.rig, gesture, frames) as Float64Array,
       startPose:
         options.startPose === undefined ? null : checkStartPose(host.rig, options.startPose),
+      heading,
     };
     if (queue && this.active) {
       this.queue.push(pending);
@@ -199,8 +245,35 @@ export class GestureAgent {
       this.displayPose.set(p.startPose);
       describeLocalPose(this.host.rig, this.pose, this.description);
     }
-    this.active = { ...p, t: 0 };
+    // Turns from wherever the character faces now: an interrupted turn is taken up from there.
+    this.turn =
+      p.heading === null || p.heading === this.heading
+        ? null
+        : new Turn(this.heading, p.heading, this.host.rig.fps);
+    this.active = { ...p, t: 0, turnFrames: this.turn?.frames ?? 0, turned: 0 };
     this.fresh = true;
+  }
+
+  /** The heading once the active and queued gestures are done. */
+  private plannedHeading(): number {
+    for (let k = this.queue.length - 1; k >= 0; k--) {
+      const h = this.queue[k].heading;
+      if (h !== null) return h;
+    }
+    return this.active?.heading ?? this.heading;
+  }
+
+  /**
+   * @internal at a step: true where the active gesture is still turning and this step turns it
+   * (the models are not stepped for it); false where it gestures.
+   */
+  turnStep(): boolean {
+    const a = this.active;
+    if (!a || !this.turn || a.turned >= a.turnFrames) return false;
+    a.turned += 1;
+    this.heading = this.turn.at(a.turned);
+    if (a.turned >= a.turnFrames) this.turn = null;
+    return true;
   }
 
   /**
@@ -229,6 +302,7 @@ export class GestureAgent {
   /** @internal before a step: the latest pose becomes the one displays interpolate from. */
   beginStep(): void {
     this.previousPose.set(this.pose);
+    this.previousHeading = this.heading;
   }
 
   /** @internal after a step: ends a finished gesture (with its event) and starts the next queued one. */
@@ -246,6 +320,8 @@ export class GestureAgent {
    * the joints a step moves (the others hold the stance in all three poses).
    */
   interpolate(fraction: number): void {
+    const f = Math.min(1, Math.max(0, fraction));
+    this.displayHeading = this.previousHeading + (this.heading - this.previousHeading) * f;
     if (fraction >= 1) this.displayPose.set(this.pose);
     else if (fraction <= 0) this.displayPose.set(this.previousPose);
     else
@@ -253,7 +329,7 @@ export class GestureAgent {
   }
 
   private emit(a: ActiveGesture, interrupted: boolean): void {
-    const e = { gesture: a.gesture, frames: a.t, interrupted };
+    const e = { gesture: a.gesture, frames: a.t, turnFrames: a.turned, interrupted };
     for (const l of this.listeners) l(e);
   }
 }

@@ -5,3 +5,4 @@ export * from './batchPortrayer.ts';
 export * from './fitStyle.ts';
 export type { StyleEntry } from './styles.ts';
 export * from './defaultModels.ts';
+export { BODY_RADIUS_M, TURN_EASE_S, TURN_RATE_DEG_S, TURN_THRESHOLD_DEG } from './turning.ts';

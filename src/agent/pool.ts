@@ -196,7 +196,8 @@ export class AgentPool implements AgentHost {
     stepping.length = 0;
     for (const agent of this.agents) {
       agent.beginStep();
-      if (agent.active) stepping.push(agent);
+      // An agent turning before a point holds its pose: the models start once it faces the target.
+      if (agent.active && !agent.turnStep()) stepping.push(agent);
     }
     if (stepping.length === 0) return;
     for (const agent of stepping) {

@@ -5,7 +5,8 @@
  * the real one, so characters whose rest pose is not an exact T-pose still point where the
  * canonical rig points. Bones are found by name, whatever their prefix or naming scheme
  * (three/boneNames.ts). `read` is the inverse: the pose the bones are in (an AnimationMixer's,
- * say) as canonical local rotations. Nothing allocates per frame.
+ * say) as canonical local rotations. `update(pose, heading)` also turns the character about its
+ * own up axis by an agent's heading (agent/turning.ts). Nothing allocates per frame.
  */
 import { Object3D, Quaternion, Vector3 } from 'three';
 import { inv, mul, normalize, type Vec } from '../rig/quat.ts';
@@ -25,6 +26,8 @@ export const REQUIRED_BONES = [
 ];
 
 const _q = new Quaternion();
+const _turn = new Quaternion();
+const UP = new Vector3(0, 1, 0);
 const _inverse = new Float64Array(4);
 const IDENTITY = [1, 0, 0, 0];
 
@@ -46,6 +49,8 @@ export class MixamoBinding {
   private readonly world: Quaternion[];
   /** Slot in `joints` of each rig joint, -1 where the character lacks it. */
   private readonly slotOf: Int32Array;
+  /** The heading the root is turned by, from the rotation it had when bound. */
+  private heading = 0;
 
   /** Binds `root` (a loaded character or the default mannequin) in its current, rest pose. */
   constructor(
@@ -105,8 +110,12 @@ export class MixamoBinding {
     this.slotOf = Int32Array.from(rig.joints, (_, j) => slot.get(j) ?? -1);
   }
 
-  /** Poses the character from canonical local rotations [J * 4] ([w, x, y, z]). */
-  update(local: Vec): void {
+  /**
+   * Poses the character from canonical local rotations [J * 4] ([w, x, y, z]), and turns it to
+   * `heading` (an agent's displayHeading) where one is given.
+   */
+  update(local: Vec, heading?: number): void {
+    if (heading !== undefined) this.applyHeading(heading);
     const rig = this.rig;
     const g = this.global;
     // Canonical global rotations (rotations only: the root stays where the character stands).
@@ -164,6 +173,20 @@ export class MixamoBinding {
       if (out[o] < 0) for (let c = 0; c < 4; c++) out[o + c] = -out[o + c];
     }
     return out;
+  }
+
+  /**
+   * Turns the root about its own up axis to `heading` (radians from the rotation it had when
+   * bound; positive turns its ahead, +Z, toward its left, +X). Only the change since the last
+   * heading applied is turned by, so a rotation the embedder gives the root itself is kept.
+   */
+  applyHeading(heading: number): void {
+    if (!Number.isFinite(heading))
+      throw new Error(`heading must be a finite number, not ${heading}`);
+    const d = heading - this.heading;
+    if (d === 0) return;
+    this.root.quaternion.multiply(_turn.setFromAxisAngle(UP, d));
+    this.heading = heading;
   }
 
   /** World position of a bound joint after the scene's matrices are updated. */

@@ -87,8 +87,9 @@ export class GestureLayer {
   }
 
   /**
-   * Once a frame, after pool.update(): advances the mixer by `deltaSeconds`, then lays the
-   * agent's displayPose over the clip's pose at the current weight. Allocates nothing.
+   * Once a frame, after pool.update(): turns the character to the agent's displayHeading,
+   * advances the mixer by `deltaSeconds`, then lays the agent's displayPose over the clip's
+   * pose at the current weight. Allocates nothing.
    */
   update(deltaSeconds: number): void {
     const bones = this.binding.joints;
@@ -97,6 +98,8 @@ export class GestureLayer {
     if (this.overwritten)
       for (let k = 0; k < bones.length; k++) bones[k].bone.quaternion.copy(this.mixerPose[k]);
     this.overwritten = false;
+    // The character turns with the agent whatever share of the pose is the agent's.
+    this.binding.applyHeading(this.agent.displayHeading);
     this.mixer.update(deltaSeconds);
     this.advanceRamp(deltaSeconds);
     const w = this.weight;

@@ -128,6 +128,39 @@ describe.skipIf(skipDemo)('demo in Chromium', () => {
     await waitIdle();
   }, 90_000);
 
+  it('a click on the back wall behind the character turns it to face the spot, then points', async () => {
+    await waitIdle();
+    const spot = [0.3, 2.3, -1.2];
+    const [x, y] = await page.evaluate((p) => {
+      const demo = (window as any).rlanimateDemo;
+      const v = demo.camera.position
+        .clone()
+        .set(...p)
+        .project(demo.camera);
+      const r = document.getElementById('view')!.getBoundingClientRect();
+      return [r.left + ((v.x + 1) / 2) * r.width, r.top + ((1 - v.y) / 2) * r.height];
+    }, spot);
+    await page.mouse.click(x, y);
+    await waitResult();
+    const { faced, result } = await page.evaluate(() => {
+      const demo = (window as any).rlanimateDemo;
+      const d = demo.characters[0].model.getWorldDirection(demo.camera.position.clone());
+      return { faced: Math.atan2(d.x, d.z), result: demo.lastResult };
+    });
+    const want = Math.atan2(spot[0], spot[2]);
+    const off =
+      Math.abs(((faced - want + 3 * Math.PI) % (2 * Math.PI)) - Math.PI) * (180 / Math.PI);
+    console.log(
+      `back wall behind: faces ${off.toFixed(2)} deg off it, finger error ${result.fingerErrorDeg?.toFixed(2)} deg`,
+    );
+    expect(off).toBeLessThan(3);
+    expect(result.interrupted).toBe(false);
+    // Measured on screen over the idle: 0.14 degrees in the default style, 12.7 in the style the
+    // test above picks (which measures 37 at the lamp, in front, with no turn).
+    expect(result.fingerErrorDeg).toBeLessThan(20);
+    await waitIdle();
+  }, 90_000);
+
   it('the wave buttons wave in the chosen style, with the chosen arm', async () => {
     const style = manifest.styles.find(
       (s: any) => s.type === 'wave' && s.name !== manifest.defaultStyles.wave,

@@ -1,10 +1,10 @@
 /**
  * The built demo in Debian's Chromium given files: a Mixamo idle clip played and gestured over, a
  * style imported from a Mixamo pointing clip, files it cannot use, and the finger error on a
- * loaded X Bot against the test's own measurement. A screenshot is written to
+ * loaded X Bot against the test's own measurement; the screenshot at a hold, written to
  * test-results/demo.png.
  */
-import { existsSync, mkdirSync } from 'node:fs';
+import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -225,12 +225,86 @@ describe.skipIf(skipDemo)('demo in Chromium', () => {
     120_000,
   );
 
-  it('writes a screenshot', async () => {
+  it('in its screenshot at the hold, the visible finger points within 5 degrees of the marker drawn on the lamp', async () => {
+    await waitIdle();
+    const [x, y] = await screenOf('lamp');
+    await page.mouse.click(x, y);
+    await waitResult();
+    const { arm, finger } = await page.evaluate(() => (window as any).rlanimateDemo.lastResult);
+    await waitIdle();
+    // The same point again, its clock held at the hold, so that the screenshot shows that frame.
+    await page.evaluate(() => {
+      const pool = (window as any).rlanimateDemo.agent;
+      const update = pool.update.bind(pool);
+      pool.update = (dt: number) => ((window as any).__hold ? Promise.resolve() : update(dt));
+    });
+    await page.mouse.click(x, y);
+    await page.waitForFunction(
+      (apex) => {
+        const a = (window as any).rlanimateDemo.agent.agents[0];
+        if (a.active && a.active.t >= apex) (window as any).__hold = true;
+        return (window as any).__hold === true;
+      },
+      finger.apexStep,
+      { timeout: 30_000, polling: 'raf' },
+    );
+    await page.waitForTimeout(300);
     mkdirSync(join(repoRoot, 'test-results'), { recursive: true });
-    await page.evaluate(() => (window as any).rlanimateDemo.pointAt(0.9, 2.1, 1.0));
-    await page.waitForTimeout(1500);
-    const path = join(repoRoot, 'test-results', 'demo.png');
-    await page.screenshot({ path });
-    expect(existsSync(path)).toBe(true);
-  }, 20_000);
+    const png = await page.screenshot({ path: join(repoRoot, 'test-results', 'demo.png') });
+    // On screen: the marker's centre, and the finger's base and tip, from the bones drawn.
+    const side = arm === 'left' ? 'Left' : 'Right';
+    const seen = await page.evaluate(
+      async ({ data, side }) => {
+        const demo = (window as any).rlanimateDemo;
+        const view = document.getElementById('view')!.getBoundingClientRect();
+        const screen = (o: any) => {
+          const p = o.getWorldPosition(o.position.clone()).project(demo.camera);
+          return [
+            view.left + ((p.x + 1) / 2) * view.width,
+            view.top + ((1 - p.y) / 2) * view.height,
+          ];
+        };
+        const marker = demo.scene.children.find(
+          (o: any) => o.isMesh && o.geometry?.parameters?.radius === 0.05,
+        );
+        const bone = (name: string) =>
+          demo.characters[0].binding.joints.find(
+            (b: any) => demo.characters[0].rig.joints[b.joint] === name,
+          ).bone;
+        const image = new Image();
+        image.src = `data:image/png;base64,${data}`;
+        await image.decode();
+        const canvas = document.createElement('canvas');
+        canvas.width = image.width;
+        canvas.height = image.height;
+        const g = canvas.getContext('2d')!;
+        g.drawImage(image, 0, 0);
+        const [mx, my] = screen(marker);
+        return {
+          marker: [mx, my],
+          pixel: Array.from(g.getImageData(Math.round(mx), Math.round(my), 1, 1).data),
+          base: screen(bone(`${side}HandIndex1`)),
+          tip: screen(bone(`${side}HandIndex4`)),
+        };
+      },
+      { data: png.toString('base64'), side },
+    );
+    await page.evaluate(() => ((window as any).__hold = false));
+    // The marker is drawn there (its green, not the lamp's yellow), not hidden by the arm.
+    const [r, g, b] = seen.pixel;
+    expect(g, `marker pixel ${seen.pixel}`).toBeGreaterThan(r + 40);
+    expect(g).toBeGreaterThan(b + 40);
+    // The finger's ray on screen, from its base through its tip, against the marker's centre.
+    const d = [seen.tip[0] - seen.base[0], seen.tip[1] - seen.base[1]];
+    const m = [seen.marker[0] - seen.base[0], seen.marker[1] - seen.base[1]];
+    const along = (d[0] * m[0] + d[1] * m[1]) / Math.hypot(d[0], d[1]);
+    const off = Math.abs(d[0] * m[1] - d[1] * m[0]) / Math.hypot(d[0], d[1]);
+    const deg = (Math.atan2(off, along) * 180) / Math.PI;
+    console.log(
+      `screenshot at the hold: the finger's ray passes ${off.toFixed(1)} px from the marker, ${along.toFixed(0)} px on (${deg.toFixed(1)} degrees on screen)`,
+    );
+    // A finger off by the 13 degrees between the hand's line and the visible finger fails here.
+    expect(along).toBeGreaterThan(0);
+    expect(deg).toBeLessThan(5);
+  }, 60_000);
 });

@@ -1,7 +1,7 @@
 /**
  * The embedding page (web/embed/, built) in Chromium: the character stands on a floor, and a
- * click answers on the page: a marker where the finger goes and a line saying so, or the reason
- * a spot cannot be pointed at.
+ * click answers on the page: a marker where the finger goes and a line saying so; a spot behind
+ * the character is turned to first.
  */
 import type { Browser, Page } from 'playwright-core';
 import type { PreviewServer } from 'vite';
@@ -83,11 +83,30 @@ describe.skipIf(skip)('the embedding page', () => {
     expect(shown.target![2]).toBeCloseTo(shown.marker![2], 6);
   });
 
-  it('a click on the floor behind the character says why it cannot point there', async () => {
-    const shown = await clickAt([0.3, 0, -1.5]);
-    console.log(`click on the floor behind: ${shown.note}`);
-    expect(shown.marker).toBeNull();
-    expect(shown.note).toMatch(/^point: the target is behind the character/);
+  it('a click on the floor behind the character turns it to face the spot, then points there', async () => {
+    const spot: P3 = [0.3, 0, -1.5];
+    const shown = await clickAt(spot);
+    expect(shown.marker).not.toBeNull();
+    // Once the turn is done (the point's own steps begun), the character faces the spot.
+    await page.waitForFunction(
+      () => !((window as any).rlanimateEmbed.agent.active?.t === 0),
+      null,
+      {
+        timeout: 10_000,
+      },
+    );
+    const faced = await page.evaluate(() => {
+      const { binding } = (window as any).rlanimateEmbed;
+      const ahead = binding.root.getWorldDirection(binding.root.position.clone());
+      return Math.atan2(ahead.x, ahead.z);
+    });
+    const off = Math.abs(
+      ((faced - Math.atan2(spot[0], spot[2]) + 3 * Math.PI) % (2 * Math.PI)) - Math.PI,
+    );
+    console.log(
+      `click on the floor behind: ${shown.note}; faces ${((off * 180) / Math.PI).toFixed(2)} deg off it`,
+    );
+    expect((off * 180) / Math.PI).toBeLessThan(3);
     expect(errors).toEqual([]);
   });
 });

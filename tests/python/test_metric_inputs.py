@@ -9,22 +9,26 @@ from rlanimate.metrics import MetricInputError
 GOOD = np.ones((12, 10, 3))
 
 
+BOTH = (metrics.score, metrics.smoothness)
+
+
 @pytest.mark.parametrize(
-    ("gen", "ref", "message"),
+    ("gen", "ref", "message", "calls"),
     [
-        (np.ones((12, 9, 3)), GOOD, r"shape \[frames\]\[10\]\[3\]"),
-        (np.ones((0, 10, 3)), np.ones((0, 10, 3)), "at least"),
-        (np.where(np.arange(360).reshape(12, 10, 3) == 7, np.nan, 1.0), GOOD, "frame 0 holds NaN"),
-        (np.full((12, 10, 3), np.inf), GOOD, "NaN or Infinity"),
-        (np.ones((13, 10, 3)), GOOD, "13 frames but ref has 12"),
-        (np.ones((8, 10, 3)), np.ones((8, 10, 3)), "at least 11 frames"),
-        (GOOD, np.zeros((12, 10, 3)), "at the origin"),
+        (np.ones((12, 9, 3)), GOOD, r"shape \[frames\]\[10\]\[3\]", BOTH),
+        (np.ones((0, 10, 3)), np.ones((0, 10, 3)), "at least", BOTH),
+        (np.where(np.arange(360).reshape(12, 10, 3) == 7, np.nan, 1.0), GOOD, "frame 0 holds NaN", BOTH),
+        (np.full((12, 10, 3), np.inf), GOOD, "NaN or Infinity", BOTH),
+        (np.ones((13, 10, 3)), GOOD, "13 frames but ref has 12", BOTH),
+        # Smoothness filters with an 11-frame window and divides by the reference's motion.
+        (np.ones((8, 10, 3)), np.ones((8, 10, 3)), "at least 11 frames", (metrics.smoothness,)),
+        (GOOD, np.zeros((12, 10, 3)), "at the origin", (metrics.smoothness,)),
     ],
 )
-def test_bad_sequences(gen, ref, message):
-    with pytest.raises(MetricInputError, match=message):
-        metrics.score(gen, ref)
-        metrics.smoothness(gen, ref)
+def test_bad_sequences(gen, ref, message, calls):
+    for call in calls:
+        with pytest.raises(MetricInputError, match=message):
+            call(gen, ref)
 
 
 @pytest.mark.parametrize(

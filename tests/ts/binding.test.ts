@@ -80,12 +80,31 @@ describe('MixamoBinding on the mannequin', () => {
       );
     }
   });
-  it('allocates no new objects per frame (the same quaternions are updated in place)', () => {
+  it('allocates nothing per frame: the heap grows by under 4 bytes an update, where one object an update shows', () => {
     const m = createMannequin(rig);
     const binding = new MixamoBinding(rig, m);
-    const q = binding.joints[3].bone.quaternion;
-    binding.update(poses.wave);
-    expect(binding.joints[3].bone.quaternion).toBe(q);
+    const frames = [poses.wave, poses.point];
+    const updates = 4000;
+    const kept: Float64Array[] = new Array(updates);
+    // Heap growth per update over a run of updates; a collection mid-run can only lower it, so
+    // the median of five runs stands, and the control shows the measure sees one small object.
+    const growth = (allocate: boolean) => {
+      const runs: number[] = [];
+      for (let r = 0; r < 5; r++) {
+        const before = process.memoryUsage().heapUsed;
+        for (let k = 0; k < updates; k++) {
+          binding.update(frames[k & 1]);
+          if (allocate) kept[k] = new Float64Array(1);
+        }
+        runs.push((process.memoryUsage().heapUsed - before) / updates);
+      }
+      return runs.sort((a, b) => a - b)[2];
+    };
+    growth(false); // warm up: the first calls compile
+    const control = growth(true);
+    const bound = growth(false);
+    expect(control, 'the measure sees one Float64Array(1) an update').toBeGreaterThan(40);
+    expect(bound).toBeLessThan(4);
   });
   it('shows an agent’s displayPose: between its last two stepped poses, at 60 Hz', async () => {
     const pool = await loadTiny();
@@ -112,6 +131,23 @@ describe('MixamoBinding on the mannequin', () => {
     // Near the middle of the hand's move between the two steps.
     const between = hand(agent.displayPose).distanceTo(a.clone().lerp(b, 0.5));
     expect(between).toBeLessThan(0.1 * a.distanceTo(b));
+  });
+  it('turns the character by a heading, keeping a rotation its page gave it', () => {
+    const m = createMannequin(rig);
+    const binding = new MixamoBinding(rig, m);
+    const ahead = () => {
+      m.updateMatrixWorld(true);
+      const d = m.getWorldDirection(new Vector3());
+      return Math.atan2(d.x, d.z);
+    };
+    binding.update(poses.point, Math.PI / 2);
+    expect(ahead()).toBeCloseTo(Math.PI / 2, 9); // +Z turned toward +X
+    m.rotateY(0.3); // the page's own turn
+    binding.update(poses.point, Math.PI / 2 + 0.2);
+    expect(ahead()).toBeCloseTo(Math.PI / 2 + 0.5, 9);
+    binding.update(poses.point); // no heading: the root is left alone
+    expect(ahead()).toBeCloseTo(Math.PI / 2 + 0.5, 9);
+    expect(() => binding.applyHeading(Number.NaN)).toThrow(/heading must be a finite number/);
   });
   it('refuses a skeleton that is not Mixamo', () => {
     expect(() => new MixamoBinding(rig, new Object3D())).toThrow(

@@ -9,10 +9,28 @@ describe('canonical rig', () => {
     const text = readFileSync(`${repoRoot}/rig/canonical-rig.json`, 'utf8');
     expect(createHash('sha256').update(rigHashInput(text)).digest('hex')).toBe(rig.sha256);
   });
-  it('has the joints of docs/contract.md, "The rig"', () => {
-    expect(rig.actionJoints.length).toBe(15);
-    expect(rig.descriptionJoints.length).toBe(10);
-    expect(rig.effectorJoints.length).toBe(4);
+  it('has the joints docs/contract.md, "The rig", lists, in its order, parents first', () => {
+    const contract = readFileSync(`${repoRoot}/docs/contract.md`, 'utf8');
+    const section = contract.slice(contract.indexOf('## 1. The rig'), contract.indexOf('## 2.'));
+    // "`actionJoints` (15): Spine, ..., and per side Shoulder, ...": the names the page lists.
+    const listed = (key: string) => {
+      const text = section.slice(section.indexOf(`\`${key}\``)).split('\n- ')[0];
+      const names = (s: string) =>
+        s
+          .split(/,|\band\b/)
+          .map((n) => n.replace(/\([^)]*\)|[.\s]/g, ''))
+          .filter(Boolean);
+      const [shared, perSide = ''] = text
+        .slice(text.indexOf(':') + 1)
+        .split(/per side(?: \(left, then right\))?/);
+      const sides = names(perSide);
+      return [...names(shared), ...['Left', 'Right'].flatMap((s) => sides.map((n) => s + n))];
+    };
+    const named = (joints: ArrayLike<number>) => Array.from(joints, (j) => rig.joints[j]);
+    expect(named(rig.actionJoints)).toEqual(listed('actionJoints'));
+    expect(named(rig.descriptionJoints)).toEqual(listed('descriptionJoints'));
+    expect(section).toContain(`${rig.joints.length} joints`);
+    expect(rig.parents.every((p, j) => p < j)).toBe(true);
     expect(rig.joints.every((n) => !n.includes(':') && !n.startsWith('mixamorig'))).toBe(true);
   });
   it('rejects ranges the log map cannot cover, naming the joint', () => {

@@ -69,7 +69,7 @@ const idle = poseClip(
 ); // RLAnimate
 mixer.clipAction(idle).play();
 const layer = new GestureLayer(binding, mixer, agent); // RLAnimate
-note.textContent = 'Click the floor, or the air in front of the character, to point there.';
+note.textContent = 'Click the floor, or the air in front of the character, to point there.'; // it turns to a spot behind it
 
 // A click lands on the floor, or, above the horizon, on an upright plane 1.5 m in front of the
 // character.
@@ -91,13 +91,14 @@ canvas.addEventListener('click', (e) => {
   // The agent's frame: metres from the hips, +Z ahead of the character.
   const target: [number, number, number] = [p.x, p.y - canonicalRig.rootHeight, p.z];
   try {
-    pointing = layer.point({ target }); // RLAnimate
+    // turn: a spot behind the character or far to its side is turned to first.
+    pointing = layer.point({ target, turn: true }); // RLAnimate
     marker.position.copy(p);
     marker.visible = true;
     note.textContent = `Pointing at (${target.map((v) => v.toFixed(2)).join(', ')}) m from the hips`;
   } catch (err) {
     marker.visible = false;
-    note.textContent = (err as Error).message; // a spot behind the character, say
+    note.textContent = (err as Error).message; // a spot on the character itself, say
   }
 });
 agent.onEnd((e) => {
