@@ -37,8 +37,11 @@ export class DemoSession {
   /** The page's console errors and uncaught exceptions. */
   readonly errors: string[] = [];
 
-  /** Serves dist/web, opens the demo with the probe installed, and waits until it has loaded. */
-  async open(): Promise<void> {
+  /**
+   * Serves dist/web, opens the demo with the probe installed (and whatever `init` adds to the
+   * page before it navigates), and waits until it has loaded.
+   */
+  async open(init?: (page: Page) => Promise<unknown>): Promise<void> {
     this.server = await previewDemo();
     const url = this.server.resolvedUrls!.local[0];
     this.browser = await launchChromium();
@@ -49,6 +52,7 @@ export class DemoSession {
     });
     page.on('pageerror', (e) => this.errors.push(String(e)));
     await page.addInitScript(installProbe, PROBED);
+    await init?.(page);
     const start = Date.now();
     await page.goto(url);
     await page.waitForFunction(() => (window as any).rlanimateDemo?.phase !== 'loading', null, {

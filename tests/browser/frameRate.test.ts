@@ -1,0 +1,159 @@
+/**
+ * The built demo in Chromium at several frame rates: a gesture of N steps lasts N / 30 s of wall
+ * time whatever rate the page draws at. The rate is lowered by a gate on requestAnimationFrame
+ * (installed before the page's scripts: a callback runs only on display frames at least the
+ * gate's interval apart) and by CDP's CPU throttling. Below maxStepsPerUpdate steps a frame
+ * (4 / 30 s, 7.5 fps) the pool's clock drops the time it owes beyond the cap and counts it, so
+ * there the gesture lasts longer, by the dropped steps.
+ */
+import type { CDPSession, Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { DemoSession, skipDemo, skipReason } from './demoPage.ts';
+
+if (skipDemo) console.warn(`skipping browser tests: ${skipReason}`);
+
+/** The pool's default cap on steps per update (PoolOptions.maxStepsPerUpdate). */
+const CAP = 4;
+const STEP_S = 1 / 30;
+
+/** Runs in the page before its scripts: rAF callbacks wait for a frame `__rafGateMs` after the last let through. */
+function installRafGate(): void {
+  const w = window as any;
+  const real = w.requestAnimationFrame.bind(w);
+  w.__rafGateMs = 0;
+  // One decision per display frame, so that every loop (the demo's, the probe's) sees the same frames.
+  let open = -Infinity;
+  let decidedAt = NaN;
+  const passes = (now: number) => {
+    if (now !== decidedAt) {
+      decidedAt = now;
+      // Display frames come at multiples of the display's period: a millisecond of slack.
+      if (now - open >= w.__rafGateMs - 1) open = now;
+    }
+    return open === now;
+  };
+  w.requestAnimationFrame = (cb: FrameRequestCallback) => {
+    const wait = (now: number) => (passes(now) ? cb(now) : real(wait));
+    return real(wait);
+  };
+}
+
+interface Timed {
+  frames: number;
+  turnFrames: number;
+  interrupted: boolean;
+  wallS: number;
+  fps: number;
+  /** The longest gap between two drawn frames during the gesture, seconds. */
+  longestFrameS: number;
+  dropped: number;
+}
+
+/** Points character 0 at a target ahead and times the gesture from the call to its end event. */
+function timeGesture(page: Page): Promise<Timed> {
+  return page.evaluate(
+    () =>
+      new Promise<Timed>((resolve) => {
+        const demo = (window as any).rlanimateDemo;
+        const agent = demo.agent.agents[0];
+        const frame0 = demo.frame;
+        const dropped0 = demo.agent.droppedSteps;
+        // From the last frame drawn before the call: its gap to the next counts too.
+        const stamps: number[] = [demo.frameMs];
+        const watch = (now: number) => {
+          stamps.push(now);
+          if (!done) requestAnimationFrame(watch);
+        };
+        let done = false;
+        requestAnimationFrame(watch);
+        const t0 = performance.now();
+        const off = agent.onEnd((e: any) => {
+          const wallS = (performance.now() - t0) / 1000;
+          done = true;
+          off();
+          // The frame this step ran in, should the demo's callback have run before the watch's.
+          const now = Number(document.timeline.currentTime);
+          if (now > stamps[stamps.length - 1]) stamps.push(now);
+          const gaps = stamps.slice(1).map((s, k) => (s - stamps[k]) / 1000);
+          resolve({
+            frames: e.frames,
+            turnFrames: e.turnFrames ?? 0,
+            interrupted: e.interrupted,
+            wallS,
+            fps: (demo.frame - frame0) / wallS,
+            longestFrameS: Math.max(0, ...gaps),
+            dropped: demo.agent.droppedSteps - dropped0,
+          });
+        });
+        // World coordinates, ahead of character 0 and to its left: no turn first.
+        const problem = demo.pointAt(0.7, 1.5, 2.5);
+        if (problem) throw new Error(problem);
+      }),
+  );
+}
+
+describe.skipIf(skipDemo)('gesture timing at any frame rate, in Chromium', () => {
+  const demo = new DemoSession();
+  let cdp: CDPSession;
+  const results: { label: string; t: Timed }[] = [];
+
+  beforeAll(async () => {
+    await demo.open((page) => page.addInitScript(installRafGate));
+    // Software WebGL costs by the pixel: a small view lets a loaded machine draw near the
+    // display's rate, so that the gate and the throttling, not the machine, set the rate.
+    await demo.page.setViewportSize({ width: 240, height: 160 });
+    cdp = await demo.page.context().newCDPSession(demo.page);
+  }, 120_000);
+
+  afterAll(() => demo.close());
+
+  const run = async (label: string, cpuRate: number, gateMs: number) => {
+    await cdp.send('Emulation.setCPUThrottlingRate', { rate: cpuRate });
+    await demo.page.evaluate((ms) => ((window as any).__rafGateMs = ms), gateMs);
+    const t = await timeGesture(demo.page);
+    const expected = (t.frames + t.turnFrames) * STEP_S;
+    console.log(
+      `${label}: ${t.fps.toFixed(1)} fps (longest frame ${(t.longestFrameS * 1000).toFixed(0)} ms), ` +
+        `${t.frames} steps in ${t.wallS.toFixed(3)} s against ${expected.toFixed(3)} s ` +
+        `(${((t.wallS / expected - 1) * 100).toFixed(1)}%), ${t.dropped} dropped`,
+    );
+    results.push({ label, t });
+    return t;
+  };
+
+  it('lasts frames / 30 s within 10% wherever no step is dropped, and accounts for the time where some are', async () => {
+    expect(await demo.page.evaluate(() => (window as any).rlanimateDemo.phase)).toBe('ready');
+    const conditions: [string, number, number][] = [
+      ['native', 1, 0],
+      ['rAF every 50 ms', 1, 50],
+      ['rAF every 100 ms', 1, 100],
+      ['rAF every 200 ms', 1, 200],
+      ['CPU 4x', 4, 0],
+      ['CPU 6x', 6, 0],
+    ];
+    for (const [label, cpu, gate] of conditions) await run(label, cpu, gate);
+    await cdp.send('Emulation.setCPUThrottlingRate', { rate: 1 });
+
+    for (const { label, t } of results) {
+      expect(t.interrupted, label).toBe(false);
+      const expected = (t.frames + t.turnFrames) * STEP_S;
+      // No frame longer than the cap's steps owes more than the cap: nothing to drop.
+      if (t.longestFrameS < CAP * STEP_S * 0.97) expect(t.dropped, label).toBe(0);
+      if (t.dropped === 0) {
+        expect(Math.abs(t.wallS - expected) / expected, label).toBeLessThanOrEqual(0.1);
+      } else {
+        // Only a frame longer than the cap's steps drops time...
+        expect(t.longestFrameS, label).toBeGreaterThan(CAP * STEP_S);
+        // ...and what it drops is the time the gesture runs over: run or dropped, every step
+        // of the wall time is accounted for.
+        const accounted = (t.frames + t.turnFrames + t.dropped) * STEP_S;
+        expect(Math.abs(t.wallS - accounted) / t.wallS, label).toBeLessThanOrEqual(0.1);
+      }
+    }
+    // The gate and the throttling did lower the rate, through the cap.
+    const fps = results.map((r) => r.t.fps);
+    expect(Math.max(...fps)).toBeGreaterThan(2 * Math.min(...fps));
+    expect(results.find((r) => r.label === 'rAF every 200 ms')!.t.dropped).toBeGreaterThan(0);
+    expect(demo.errors).toEqual([]);
+  }, 60_000);
+});
