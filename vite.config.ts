@@ -13,7 +13,13 @@ export default defineConfig({
     emptyOutDir: true,
     target: 'es2022',
     chunkSizeWarningLimit: 2000,
-    rollupOptions: { input: { main: page('web/index.html'), embed: page('web/embed/index.html') } },
+    rollupOptions: {
+      input: {
+        main: page('web/index.html'),
+        embed: page('web/embed/index.html'),
+        bench: page('web/bench/index.html'),
+      },
+    },
   },
   // onnxruntime-web finds its .wasm next to its own module; pre-bundling would move it away.
   optimizeDeps: { exclude: ['onnxruntime-web'] },

@@ -1,7 +1,7 @@
 /**
  * The npm package build (Vite library mode): typed ES modules in dist/lib, with three and
  * onnxruntime-web left to the application (peer dependencies). Types: tsconfig.lib.json.
- * Run: npm run build:lib
+ * Run: npm run build:lib (both builds: the library, then its worker)
  */
 import { defineConfig, type Plugin } from 'vite';
 
@@ -21,18 +21,48 @@ const unmarkModelUrls: Plugin = {
   },
 };
 
-export default defineConfig({
+/**
+ * The models' worker (agent/workerEngine.ts) ships as its own module, dist/lib/worker.js (built
+ * by `--mode worker`), importing onnxruntime-web like the rest: left alone, library mode would
+ * bundle it with onnxruntime and its wasm inlined. The worker's URL is hidden from this build
+ * behind a placeholder and written back as `new Worker(new URL('./worker.js', import.meta.url))`,
+ * the pattern an application's bundler (Vite) bundles a worker from.
+ */
+const WORKER_URL = /new URL\('\.\/inferenceWorker\.ts', import\.meta\.url\)/;
+const shipWorker: Plugin = {
+  name: 'rlanimate:ship-worker',
+  enforce: 'pre',
+  transform(code, id) {
+    if (!id.endsWith('/src/agent/workerEngine.ts')) return null;
+    if (!WORKER_URL.test(code))
+      this.error("workerEngine.ts no longer names './inferenceWorker.ts'");
+    return { code: code.replace(WORKER_URL, '__RLANIMATE_WORKER_URL__'), map: null };
+  },
+  renderChunk(code) {
+    return code.includes('__RLANIMATE_WORKER_URL__')
+      ? {
+          code: code.replace('__RLANIMATE_WORKER_URL__', 'new URL("./worker.js", import.meta.url)'),
+          map: null,
+        }
+      : null;
+  },
+};
+
+const ENTRIES: Record<string, string> = { rlanimate: 'src/index.ts', node: 'src/node.ts' };
+const WORKER_ENTRY: Record<string, string> = { worker: 'src/agent/inferenceWorker.ts' };
+
+export default defineConfig(({ mode }) => ({
   publicDir: false,
-  plugins: [unmarkModelUrls],
+  plugins: [unmarkModelUrls, shipWorker],
   build: {
     outDir: 'dist/lib',
     emptyOutDir: false, // the types are written beside it
     sourcemap: true,
     target: 'es2022',
     lib: {
-      entry: { rlanimate: 'src/index.ts', node: 'src/node.ts' },
+      entry: mode === 'worker' ? WORKER_ENTRY : ENTRIES,
       formats: ['es'],
     },
     rollupOptions: { external: [/^three($|\/)/, /^onnxruntime-web($|\/)/, /^node:/] },
   },
-});
+}));

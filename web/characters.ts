@@ -53,9 +53,17 @@ export class Character {
     holder.add(model);
   }
 
-  /** From now on the agent gestures over the idle. */
-  attach(agent: GestureAgent): void {
-    this.layer = new GestureLayer(this.binding, this.mixer, agent);
+  /**
+   * From now on the agent gestures over the idle; with `aimCorrection` (the pool's) its points
+   * are finished on this character's own finger.
+   */
+  attach(agent: GestureAgent, aimCorrection: boolean): void {
+    this.layer = new GestureLayer(
+      this.binding,
+      this.mixer,
+      agent,
+      aimCorrection ? { fingerAim: this.fromAgentFrame } : {},
+    );
   }
 
   /** Fades into another idle. */
@@ -75,6 +83,12 @@ export class Character {
       .multiplyScalar(this.toRig);
     return [p.x, p.y, p.z];
   }
+
+  /** The inverse of toAgentFrame, into `out`; allocates nothing (it runs every frame of a point). */
+  readonly fromAgentFrame = (target: ArrayLike<number>, out: Vector3): Vector3 =>
+    this.holder.localToWorld(
+      out.set(target[0], target[1], target[2]).divideScalar(this.toRig).add(this.hips),
+    );
 
   /** Once a frame: the idle advances, and the agent's pose is laid over it where one is attached. */
   update(deltaSeconds: number): void {

@@ -21,7 +21,7 @@ export function addCharacter(
   holder.position.set(index * 1.1 * (index % 2 ? -1 : 1), 0, -0.3 * index);
   const c = new Character(rig, holder, model, index, label, demo.idle!);
   demo.stage.scene.add(holder);
-  if (pool) c.attach(pool.agents[index]);
+  if (pool) c.attach(pool.agents[index], demo.aimCorrection);
   characters.push(c);
   demo.traces.push([]);
   return c;
@@ -42,7 +42,7 @@ export function replaceCharacter(
     throw new Error(`${label} cannot be used as a character: ${(e as Error).message}`);
   }
   old.remove();
-  if (demo.pool) c.attach(demo.pool.agents[index]);
+  if (demo.pool) c.attach(demo.pool.agents[index], demo.aimCorrection);
   demo.characters[index] = c;
 }
 

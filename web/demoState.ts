@@ -44,6 +44,8 @@ export interface DemoState {
   readonly traces: Float64Array[][];
   idle: IdleMotion | null;
   pool: AgentPool | null;
+  /** Whether the pool turns points the last degrees onto their targets (?aim=learned: not). */
+  readonly aimCorrection: boolean;
   phase: 'loading' | 'ready' | 'failed';
   lastResult: GestureResult | null;
   /** Frames drawn so far, and the display time (ms) of the last. */
@@ -52,7 +54,7 @@ export interface DemoState {
 }
 
 /** The demo on the page's canvas, reading the agent's files from `modelsUrl`. */
-export function createDemoState(modelsUrl: string): DemoState {
+export function createDemoState(modelsUrl: string, aimCorrection: boolean): DemoState {
   const read = cachedReader(urlReader(modelsUrl));
   const stage = createStage($('view'));
   const panel = new MetricsPanel();
@@ -75,6 +77,7 @@ export function createDemoState(modelsUrl: string): DemoState {
     traces: [],
     idle: null,
     pool: null,
+    aimCorrection,
     phase: 'loading',
     lastResult: null,
     frame: 0,

@@ -20,7 +20,8 @@ import { status } from './panel.ts';
 import { RenderLoop } from './renderLoop.ts';
 
 const params = new URLSearchParams(location.search);
-const demo = createDemoState(params.get('models') ?? './models/');
+// ?aim=learned shows the models' own pointing, without the last-degrees IK correction.
+const demo = createDemoState(params.get('models') ?? './models/', params.get('aim') !== 'learned');
 const loop = new RenderLoop(demo);
 
 /** Settles a promise into a value or an error, so a rejection waits, handled, until it is read. */
@@ -68,8 +69,9 @@ async function main(): Promise<void> {
   try {
     ready = await AgentPool.load(demo.read, rig, {
       size: MAX_CHARACTERS,
-      // ?aim=learned shows the models' own pointing, without the last-degrees IK correction.
-      aimCorrection: params.get('aim') !== 'learned',
+      aimCorrection: demo.aimCorrection,
+      // ?worker=1 runs the models in a Web Worker.
+      worker: params.get('worker') === '1',
     });
   } catch (e) {
     demo.phase = 'failed';
@@ -79,7 +81,7 @@ async function main(): Promise<void> {
   demo.pool = ready;
   ready.agents.forEach((a, i) => a.onEnd((e) => onGestureEnd(demo, i, e)));
   ready.onStep(loop.recordStep);
-  for (const c of demo.characters) c.attach(ready.agents[c.agentIndex]);
+  for (const c of demo.characters) c.attach(ready.agents[c.agentIndex], demo.aimCorrection);
   const m = ready.manifest;
   const trainedOn = m.training.source ?? m.training.data;
   const clips = new Map(m.styles.map((s) => [s.name, s.clips?.length ?? 0]));

@@ -8,19 +8,17 @@
  * interpolates between its last two stepped poses.
  */
 import { type ActionCodec } from '../rig/codec.ts';
-import { createDescriber } from '../rig/description.ts';
-import { createPoseBuffers } from '../rig/fk.ts';
 import type { Rig } from '../rig/rig.ts';
 import { ConditionLayout } from './condition.ts';
-import { DisplayLayers } from './displayLayers.ts';
 import { GestureAgent, type AgentHost } from './gestureAgent.ts';
-import { defaultFrames, manifestCodec } from './manifest.ts';
-import { ModelStepper } from './modelStepper.ts';
-import { Sampler } from './sampling.ts';
+import { defaultFrames, manifestCodec, type AgentManifest } from './manifest.ts';
 import { loadModels, type AgentModels, type ModelReader } from './sessions.ts';
 import { restPoseOf, startAction } from './startPose.ts';
+import { BatchWriter, type StepOutput } from './stepBatch.ts';
+import { LocalEngine, StepCore, type StepEngine } from './stepCore.ts';
 import { StepClock } from './stepClock.ts';
 import { StyleTable, type GestureType, type StyleEntry } from './styles.ts';
+import { loadWorkerEngine } from './workerEngine.ts';
 
 export type { GestureEnd, PointOptions, WaveOptions } from './gestureAgent.ts';
 export { GestureAgent } from './gestureAgent.ts';
@@ -39,6 +37,11 @@ export interface PoolOptions {
   fused?: boolean;
   /** The most steps one update() runs (default 4); time owed beyond them is dropped. */
   maxStepsPerUpdate?: number;
+  /**
+   * Run the models (their state, onnxruntime, the display layers) in a Web Worker, so that a
+   * step costs the page's thread only its planning and a copy of the poses (browsers only).
+   */
+  worker?: boolean;
 }
 
 export class AgentPool implements AgentHost {
@@ -50,43 +53,42 @@ export class AgentPool implements AgentHost {
   /** The manifest's rest pose [J * 4], where every agent begins. */
   readonly restPose: Float64Array;
   readonly movingJoints: Int32Array;
-  private readonly stepper: ModelStepper;
-  private readonly layers: DisplayLayers;
   private readonly clock: StepClock;
   private readonly n: number;
   /** The latest actions [N * 45]. */
   private readonly actions: Float32Array;
-  private readonly action = new Float64Array(45);
   private readonly start = new Float32Array(45);
-  private readonly scratch;
-  private readonly describe: ReturnType<typeof createDescriber>;
-  private readonly sampler: Sampler | null;
+  private readonly batch: BatchWriter;
   /** The agents the step in progress runs (reused: a step allocates no list). */
   private readonly stepping: GestureAgent[] = [];
   private stepListeners: ((stepped: readonly GestureAgent[]) => void)[] = [];
   private updating: Promise<number> | null = null;
   /** One step at a time: the rows and the list of agents stepped are shared. */
   private inFlight = false;
+  /**
+   * @internal for the benchmark: milliseconds of this thread spent in steps (planning, the
+   * engine's synchronous part, applying the results, interpolating); in-thread the models'
+   * work may fall outside it, so time the whole update there.
+   */
+  mainThreadMs = 0;
 
   private constructor(
     readonly rig: Rig,
-    readonly models: AgentModels,
+    readonly manifest: AgentManifest,
+    private readonly engine: StepEngine,
+    private readonly localModels: AgentModels | null,
     options: PoolOptions,
   ) {
-    const m = models.manifest;
+    const m = manifest;
     this.n = options.size ?? 1; // checked by load()
     this.codec = manifestCodec(m, rig);
     this.styleTable = new StyleTable(m.sizes.style, m.styles, m.defaultStyles);
     this.conditionLayout = new ConditionLayout(m);
     this.restPose = restPoseOf(m, rig);
-    this.stepper = new ModelStepper(models, rig, this.codec, this.n, options.fused !== false);
-    this.layers = new DisplayLayers(rig, this.codec, m, options.aimCorrection === true);
-    this.movingJoints = this.layers.movingJoints;
+    this.movingJoints = engine.movingJoints;
     this.clock = new StepClock(1 / m.fps, options.maxStepsPerUpdate ?? 4);
     this.actions = new Float32Array(this.n * 45);
-    this.scratch = createPoseBuffers(rig.joints.length);
-    this.describe = createDescriber(rig);
-    this.sampler = options.sampleSeed === undefined ? null : new Sampler(options.sampleSeed);
+    this.batch = new BatchWriter(this.n, this.conditionLayout.size, this.restPose.length);
     this.defaultFrames = defaultFrames(m);
     this.agents = Array.from(
       { length: this.n },
@@ -99,12 +101,36 @@ export class AgentPool implements AgentHost {
     const size = options.size ?? 1;
     if (!Number.isInteger(size) || size < 1)
       throw new Error(`pool size must be a positive integer, not ${options.size}`);
+    const core = { ...options, size };
+    if (options.worker === true) {
+      const { engine, manifest } = await loadWorkerEngine(read, rig, core);
+      return new AgentPool(rig, manifest, engine, null, options);
+    }
     const models = await loadModels(read, rig, { batch: size, fused: options.fused !== false });
-    return new AgentPool(rig, models, options);
+    const engine = new LocalEngine(new StepCore(rig, models, core), size, rig.joints.length * 4);
+    return new AgentPool(rig, models.manifest, engine, models, options);
   }
 
-  get manifest() {
-    return this.models.manifest;
+  /** @internal a pool on an engine of the caller's (tests run the worker's side in Node so). */
+  static fromEngine(
+    rig: Rig,
+    manifest: AgentManifest,
+    engine: StepEngine,
+    options: PoolOptions = {},
+  ): AgentPool {
+    return new AgentPool(rig, manifest, engine, null, options);
+  }
+
+  /**
+   * The pool's loaded models, for portrayBatch and fitStyle. A pool loaded with `worker: true`
+   * runs them in its worker and has none here: load a set with loadModels.
+   */
+  get models(): AgentModels {
+    if (!this.localModels)
+      throw new Error(
+        'pool.models: a pool loaded with { worker: true } runs its models in the worker; load a set here with loadModels',
+      );
+    return this.localModels;
   }
 
   /** Every style a gesture can name: agent.json's, then those added. */
@@ -124,7 +150,12 @@ export class AgentPool implements AgentHost {
 
   /** Whether the fused step model runs (one onnxruntime call a step). */
   get fused(): boolean {
-    return this.stepper.fused;
+    return this.engine.fused;
+  }
+
+  /** Lets the models go: a pool loaded with `worker: true` terminates its worker. */
+  dispose(): void {
+    this.engine.dispose();
   }
 
   /**
@@ -139,7 +170,7 @@ export class AgentPool implements AgentHost {
         throw new Error(`resetState: a start action has 45 numbers, not ${start.length}`);
       for (let k = 0; k < 45; k++) this.start[k] = Math.min(1, Math.max(0, start[k]));
     }
-    this.stepper.reset(i, this.start);
+    this.engine.reset(i, this.start);
   }
 
   /** Called after every step with the agents it stepped, before their gestures' end events. */
@@ -166,8 +197,10 @@ export class AgentPool implements AgentHost {
       await this.stepOnce();
       steps++;
     }
+    const t = performance.now();
     const f = this.clock.fraction;
     for (const agent of this.agents) agent.interpolate(f);
+    this.mainThreadMs += performance.now() - t;
     return steps;
   }
 
@@ -192,6 +225,7 @@ export class AgentPool implements AgentHost {
   }
 
   private async stepBusyAgents(): Promise<void> {
+    let t = performance.now();
     const stepping = this.stepping;
     stepping.length = 0;
     for (const agent of this.agents) {
@@ -199,24 +233,28 @@ export class AgentPool implements AgentHost {
       // An agent turning before a point holds its pose: the models start once it faces the target.
       if (agent.active && !agent.turnStep()) stepping.push(agent);
     }
-    if (stepping.length === 0) return;
+    if (stepping.length === 0) return void (this.mainThreadMs += performance.now() - t);
+    const batch = this.batch;
+    batch.clear();
     for (const agent of stepping) {
-      const i = agent.index;
       const start = agent.takeStart();
-      if (start) this.stepper.reset(i, start);
       const a = agent.active!;
       a.t += 1;
-      const objective = this.stepper.objective(i);
-      for (let k = 0; k < 5; k++) objective[k] = a.head[k];
+      const k = batch.add(agent.index, agent.condition, a.gesture, a.t / a.frames);
+      if (start) batch.reset(k, start, agent.stance);
+      const objective = batch.objective(k);
+      for (let j = 0; j < 5; j++) objective[j] = a.head[j];
       objective[5] = a.t / a.frames;
-      this.stepper.conditionRow(i).set(agent.condition);
-      const noise = this.stepper.noise(i);
-      for (let k = 0; k < noise.length; k++) noise[k] = this.sampler ? this.sampler.normal() : 0;
     }
-    await this.stepper.run();
-    for (const agent of stepping) this.applyStep(agent);
+    // The engine's own part of the call (in a worker, posting the plan) is the page's too.
+    const running = this.engine.run(batch);
+    this.mainThreadMs += performance.now() - t;
+    const out = await running;
+    t = performance.now();
+    this.applyOutput(stepping, out);
     for (const l of this.stepListeners) l(stepping);
     for (const agent of stepping) agent.advance();
+    this.mainThreadMs += performance.now() - t;
   }
 
   /**
@@ -242,23 +280,27 @@ export class AgentPool implements AgentHost {
         throw new Error(
           `stepObjectives: expected ${this.n * width} ${name} numbers, got ${given.length}`,
         );
-    for (let i = 0; i < this.n; i++) {
-      const objective = this.stepper.objective(i);
-      for (let k = 0; k < 6; k++) objective[k] = objectives[i * 6 + k];
-      const row = this.stepper.noise(i);
-      for (let k = 0; k < z; k++) row[k] = noise ? noise[i * z + k] : 0;
-      const cond = this.stepper.conditionRow(i);
-      if (conditions) for (let k = 0; k < c; k++) cond[k] = conditions[i * c + k];
-      else cond.set(this.agents[i].condition);
-      this.agents[i].beginStep();
+    const batch = this.batch;
+    batch.clear(Float32Array.from(noise ?? new Float32Array(this.n * z)));
+    for (const agent of this.agents) {
+      const i = agent.index;
+      const a = agent.active;
+      const condition = conditions
+        ? Array.prototype.slice.call(conditions, i * c, (i + 1) * c)
+        : agent.condition;
+      const k = batch.add(i, condition, a ? a.gesture : null, a ? a.t / a.frames : 0);
+      const objective = batch.objective(k);
+      for (let j = 0; j < 6; j++) objective[j] = objectives[i * 6 + j];
+      agent.beginStep();
     }
     this.inFlight = true;
+    let out: StepOutput;
     try {
-      await this.stepper.run();
+      out = await this.engine.run(batch);
     } finally {
       this.inFlight = false;
     }
-    for (const agent of this.agents) this.applyStep(agent);
+    this.applyOutput(this.agents, out);
     for (const agent of this.agents) agent.interpolate(1);
     return this.actions;
   }
@@ -268,31 +310,19 @@ export class AgentPool implements AgentHost {
    * no state, pose or event updated (what the models cost, apart from the JavaScript around them).
    */
   async inferOnly(): Promise<void> {
-    await this.stepper.run();
+    await this.engine.inferOnly();
   }
 
-  /** After a run: agent's action, recurrent carry, displayed pose and description. */
-  private applyStep(agent: GestureAgent): void {
-    const i = agent.index;
-    const alpha = this.stepper.alpha(i),
-      beta = this.stepper.beta(i);
-    for (let k = 0; k < 45; k++) {
-      const v = this.sampler
-        ? this.sampler.beta(alpha[k], beta[k])
-        : alpha[k] / (alpha[k] + beta[k]);
-      this.action[k] = v;
-      this.actions[i * 45 + k] = v;
+  /** After a run: each stepped agent's action, and its pose and description where it takes them. */
+  private applyOutput(stepped: readonly GestureAgent[], out: StepOutput): void {
+    const p = this.restPose.length;
+    for (let k = 0; k < stepped.length; k++) {
+      const agent = stepped[k];
+      const i = agent.index;
+      this.actions.set(out.actions.subarray(k * 45, k * 45 + 45), i * 45);
+      if (!agent.takesStep) continue;
+      agent.pose.set(out.poses.subarray(k * p, (k + 1) * p));
+      agent.description.set(out.descriptions.subarray(k * 42, k * 42 + 42));
     }
-    this.stepper.carry(i, this.action);
-    if (!agent.takesStep) return;
-    const a = agent.active;
-    this.layers.compose(
-      agent.stance,
-      this.action,
-      a ? a.gesture : null,
-      a ? a.t / a.frames : 0,
-      agent.pose,
-    );
-    this.describe(agent.pose, agent.description, this.scratch);
   }
 }

@@ -1,30 +1,85 @@
 import { parseArgs } from 'node:util';
 import { directoryReader } from '../agent/nodeReader.ts';
+import { formatBrowserBench, runBrowserBench } from '../bench/browserBench.ts';
+import { browserBenchMissing } from '../bench/browserPage.ts';
 import { formatBench, runBench } from '../bench/runBench.ts';
 import { canonicalRig } from '../rig/index.ts';
 import { DEFAULT_MODELS_DIR } from './defaultModelsDir.ts';
 import { UsageError } from './errors.ts';
 
-export const benchUsage = 'rlanimate bench [--models DIR] [--runs N] [--json]';
+export const benchUsage =
+  'rlanimate bench [--models DIR] [--runs N] [--json]\n' +
+  '  rlanimate bench --browser [--agents 1,8,64,256] [--repeats N] [--frames N] [--json]';
+
+const positiveInteger = (name: string, text: string, least = 1) => {
+  const n = Number(text);
+  if (!Number.isInteger(n) || n < least)
+    throw new UsageError(`--${name} must be an integer of at least ${least}, not '${text}'`);
+  return n;
+};
 
 export async function benchCommand(argv: string[]): Promise<string> {
   const { values } = parseArgs({
     args: argv,
     options: {
-      models: { type: 'string', default: DEFAULT_MODELS_DIR },
-      runs: { type: 'string', default: '400' },
+      models: { type: 'string' },
+      runs: { type: 'string' },
       json: { type: 'boolean', default: false },
+      browser: { type: 'boolean', default: false },
+      agents: { type: 'string' },
+      repeats: { type: 'string' },
+      frames: { type: 'string' },
     },
     strict: true,
   });
-  const runs = Number(values.runs);
-  if (!Number.isInteger(runs) || runs < 10)
-    throw new UsageError(`--runs must be an integer of at least 10, not '${values.runs}'`);
+  if (values.browser) return browserBench(values);
+  for (const name of ['agents', 'repeats', 'frames'] as const)
+    if (values[name] !== undefined)
+      throw new UsageError(`--${name} applies to bench --browser only`);
+  const runs = positiveInteger('runs', values.runs ?? '400', 10);
   let result;
   try {
-    result = await runBench(directoryReader(values.models), canonicalRig, runs);
+    result = await runBench(
+      directoryReader(values.models ?? DEFAULT_MODELS_DIR),
+      canonicalRig,
+      runs,
+    );
   } catch (e) {
     throw new UsageError((e as Error).message);
   }
   return values.json ? JSON.stringify(result) : formatBench(result);
+}
+
+async function browserBench(values: {
+  models?: string;
+  runs?: string;
+  json: boolean;
+  agents?: string;
+  repeats?: string;
+  frames?: string;
+}): Promise<string> {
+  for (const name of ['models', 'runs'] as const)
+    if (values[name] !== undefined)
+      throw new UsageError(
+        `--${name} does not apply to bench --browser (it measures the demo build and its models; see --repeats and --frames)`,
+      );
+  const agents = values.agents?.split(',').map((n) => {
+    const size = Number(n);
+    if (!Number.isInteger(size) || size < 1 || size > 1024)
+      throw new UsageError(`--agents must list pool sizes from 1 to 1024, not '${values.agents}'`);
+    return size;
+  });
+  const repeats =
+    values.repeats === undefined ? undefined : positiveInteger('repeats', values.repeats);
+  const frames =
+    values.frames === undefined ? undefined : positiveInteger('frames', values.frames, 10);
+  const missing = browserBenchMissing();
+  if (missing) throw new UsageError(missing);
+  let result;
+  try {
+    result = await runBrowserBench({ agents, repeats, frames });
+  } catch (e) {
+    throw new UsageError(`bench --browser: ${(e as Error).message}`);
+  }
+  return values.json ? JSON.stringify(result) : formatBrowserBench(result);
 }

@@ -11,12 +11,17 @@
  * The agent's poses have the hips folded into the spine and legs (docs/contract.md, "Clips"):
  * the clip's pose is folded the same way, blended, and unfolded under the clip's own hips, so the
  * legs and hips keep playing the clip while the upper body follows the agent.
+ *
+ * With `fingerAim`, a point is finished on the character's own finger (three/fingerAim.ts): the
+ * agent's aim correction aims the canonical rig's finger, which a character of other proportions
+ * misses by a few degrees.
  */
 import type { AnimationMixer, Quaternion } from 'three';
 import type { GestureAgent, PointOptions, WaveOptions } from '../agent/pool.ts';
 import type { Gesture } from '../rig/objective.ts';
 import { blendPoses, foldHips } from '../rig/pose.ts';
 import { inv, mul } from '../rig/quat.ts';
+import { FingerAim, type TargetToWorld } from './fingerAim.ts';
 import type { MixamoBinding } from './MixamoBinding.ts';
 
 /** Default blend time in and out, seconds. */
@@ -25,6 +30,12 @@ export const BLEND_SECONDS = 0.25;
 export interface GestureLayerOptions {
   /** Seconds of the gesture (its steps at the models' rate) the weight takes to rise, and to fall. */
   blendSeconds?: number;
+  /**
+   * Where a point's target (the agent's root frame) is in the world. With it, a point shown with
+   * the pool's `aimCorrection` is finished on the character's own finger; leave it out where
+   * aimCorrection is off, to show the models' own pointing.
+   */
+  fingerAim?: TargetToWorld;
 }
 
 const smoothstep = (x: number) => (x <= 0 ? 0 : x >= 1 ? 1 : x * x * (3 - 2 * x));
@@ -43,6 +54,7 @@ export class GestureLayer {
   private readonly root: number;
   private readonly rootChildren: number[];
   private readonly hips = new Float64Array(4);
+  private readonly fingerAim: FingerAim | null;
 
   constructor(
     readonly binding: MixamoBinding,
@@ -64,6 +76,7 @@ export class GestureLayer {
     this.shown = new Float64Array(rig.joints.length * 4);
     this.root = rig.parents.indexOf(-1);
     this.rootChildren = [...rig.parents.keys()].filter((j) => rig.parents[j] === this.root);
+    this.fingerAim = options.fingerAim ? new FingerAim(binding, options.fingerAim) : null;
   }
 
   /** How much of the shown pose is the agent's, 0 (the clip alone) to 1. */
@@ -116,6 +129,10 @@ export class GestureLayer {
     for (let c = 0; c < 4; c++) this.shown[this.root * 4 + c] = this.clip[this.root * 4 + c];
     this.binding.update(this.shown);
     this.overwritten = true;
+    const a = this.agent.active;
+    // While a point turns to its target the character faces between headings, away from it.
+    if (this.fingerAim && a && a.turned >= a.turnFrames)
+      this.fingerAim.apply(this.agent.displayPose, a.gesture, a.heading ?? 0, w);
   }
 
   /**

@@ -4,3 +4,4 @@ export * from './mannequin.ts';
 export * from './poseClip.ts';
 export * from './breathingIdle.ts';
 export * from './gestureLayer.ts';
+export * from './fingerAim.ts';

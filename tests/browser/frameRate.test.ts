@@ -122,7 +122,10 @@ describe.skipIf(skipDemo)('gesture timing at any frame rate, in Chromium', () =>
   };
 
   it('lasts frames / 30 s within 10% wherever no step is dropped, and accounts for the time where some are', async () => {
-    expect(await demo.page.evaluate(() => (window as any).rlanimateDemo.phase)).toBe('ready');
+    expect(
+      await demo.page.evaluate(() => (window as any).rlanimateDemo.phase),
+      await demo.statusText(),
+    ).toBe('ready');
     const conditions: [string, number, number][] = [
       ['native', 1, 0],
       ['rAF every 50 ms', 1, 50],

@@ -113,13 +113,21 @@ describe('the packed package, installed into an empty Vite project', () => {
       await page.goto(server.resolvedUrls!.local[0]);
       await page.waitForFunction(() => (globalThis as any).rlanimateApp, null, { timeout: 60_000 });
       const got = await page.evaluate(() => (globalThis as any).rlanimateApp);
-      expect(got).toMatchObject({ fused: true, steps: 20 });
+      expect(got).toMatchObject({ worker: false, fused: true, steps: 20 });
       expect(got.moved).toBeGreaterThan(0.05);
       // Vite's names, less their 8-character hashes: the default agent and the plain wasm alone.
       const unhashed = fetched
         .filter((f) => /\.(json|onnx|wasm)$/.test(f))
         .map((f) => f.replace(/-[\w-]{8}(\.\w+)$/, '$1'));
       expect(unhashed.sort()).toEqual(['agent.json', 'ort-wasm-simd-threaded.wasm', 'step.onnx']);
+      // The same with the models in the package's worker, which the application's build bundled.
+      const inWorker = await browser.newPage();
+      await inWorker.goto(`${server.resolvedUrls!.local[0]}?worker=1`);
+      await inWorker.waitForFunction(() => (globalThis as any).rlanimateApp, null, {
+        timeout: 60_000,
+      });
+      const there = await inWorker.evaluate(() => (globalThis as any).rlanimateApp);
+      expect(there).toMatchObject({ worker: true, fused: true, steps: 20, moved: got.moved });
     } finally {
       await browser.close();
       await closePreview(server);

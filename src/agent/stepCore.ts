@@ -1,0 +1,168 @@
+/**
+ * The models' side of a pool's step, where they run (in-thread, or in a worker: agent/
+ * inferenceServer.ts): the recurrent state, the onnxruntime call, the seeded draws, and the
+ * display layers that compose each row's pose and its description. It knows rows, not gestures:
+ * the pool (agent/pool.ts) plans each step as a `StepBatch` and applies its `StepOutput`.
+ */
+import { createDescriber } from '../rig/description.ts';
+import { createPoseBuffers } from '../rig/fk.ts';
+import type { Gesture } from '../rig/objective.ts';
+import type { Rig } from '../rig/rig.ts';
+import { DisplayLayers } from './displayLayers.ts';
+import { manifestCodec } from './manifest.ts';
+import { ModelStepper } from './modelStepper.ts';
+import { Sampler } from './sampling.ts';
+import type { AgentModels } from './sessions.ts';
+import { restPoseOf } from './startPose.ts';
+import {
+  GESTURE_ROW,
+  createOutput,
+  readGesture,
+  type BatchWriter,
+  type StepBatch,
+  type StepOutput,
+} from './stepBatch.ts';
+
+export interface CoreOptions {
+  size: number;
+  sampleSeed?: number;
+  aimCorrection?: boolean;
+  fused?: boolean;
+}
+
+/** What a pool steps through: a StepCore here, or one in a worker behind messages. */
+export interface StepEngine {
+  readonly fused: boolean;
+  /** The joints a step may change (the display layers'); the rest hold the stance. */
+  readonly movingJoints: Int32Array;
+  /** Runs one step of `batch`; resolves with its rows' results (valid until the next run). */
+  run(batch: BatchWriter): Promise<StepOutput>;
+  /** Row i's state back to the start of a gesture from the action `start` [45]. */
+  reset(row: number, start: Float32Array): void;
+  /** The onnxruntime calls of a step on the current inputs, nothing else updated. */
+  inferOnly(): Promise<void>;
+  /** Lets the engine's resources go (a worker is terminated). */
+  dispose(): void;
+}
+
+export class StepCore {
+  readonly movingJoints: Int32Array;
+  private readonly stepper: ModelStepper;
+  private readonly layers: DisplayLayers;
+  private readonly sampler: Sampler | null;
+  private readonly describe: ReturnType<typeof createDescriber>;
+  private readonly scratch;
+  /** Each row's stance [J * 4]: where the joints outside the action come from. */
+  private readonly stances: Float64Array[];
+  /** Each row's latest gesture, reused while it lasts. */
+  private readonly gestures: (Gesture | null)[];
+  private readonly action = new Float64Array(45);
+  private readonly poseSize: number;
+
+  constructor(rig: Rig, models: AgentModels, options: CoreOptions) {
+    const m = models.manifest;
+    const codec = manifestCodec(m, rig);
+    this.stepper = new ModelStepper(models, rig, codec, options.size, options.fused !== false);
+    this.layers = new DisplayLayers(rig, codec, m, options.aimCorrection === true);
+    this.movingJoints = this.layers.movingJoints;
+    this.sampler = options.sampleSeed === undefined ? null : new Sampler(options.sampleSeed);
+    this.describe = createDescriber(rig);
+    this.scratch = createPoseBuffers(rig.joints.length);
+    const rest = restPoseOf(m, rig);
+    this.poseSize = rest.length;
+    this.stances = Array.from({ length: options.size }, () => Float64Array.from(rest));
+    this.gestures = new Array<Gesture | null>(options.size).fill(null);
+  }
+
+  get fused(): boolean {
+    return this.stepper.fused;
+  }
+
+  reset(row: number, start: Float32Array): void {
+    this.stepper.reset(row, start);
+  }
+
+  inferOnly(): Promise<void> {
+    return this.stepper.run();
+  }
+
+  /** One step of the batch's rows into `out` (sized for them: createOutput). */
+  async run(b: StepBatch, out: StepOutput): Promise<void> {
+    const stepper = this.stepper;
+    for (let r = 0; r < b.resetCount; r++) {
+      const i = b.rows[b.resets[r]];
+      stepper.reset(i, b.starts.subarray(r * 45, r * 45 + 45));
+      this.stances[i].set(b.stances.subarray(r * this.poseSize, (r + 1) * this.poseSize));
+    }
+    const c = stepper.condition.size;
+    for (let k = 0; k < b.count; k++) {
+      const i = b.rows[k];
+      stepper.objective(i).set(b.objectives.subarray(k * 6, k * 6 + 6));
+      stepper.conditionRow(i).set(b.conditions.subarray(k * c, (k + 1) * c));
+      const noise = stepper.noise(i);
+      const z = noise.length;
+      if (b.noise) noise.set(b.noise.subarray(k * z, (k + 1) * z));
+      // Drawn row after row, then the Betas row after row: one seed gives one sequence.
+      else for (let j = 0; j < z; j++) noise[j] = this.sampler ? this.sampler.normal() : 0;
+    }
+    await stepper.run();
+    for (let k = 0; k < b.count; k++) this.applyRow(b, k, out);
+  }
+
+  /** Row k's action (the Beta's mean, or a draw), its carry, its composed pose and description. */
+  private applyRow(b: StepBatch, k: number, out: StepOutput): void {
+    const i = b.rows[k];
+    const alpha = this.stepper.alpha(i),
+      beta = this.stepper.beta(i);
+    const actions = out.actions;
+    for (let j = 0; j < 45; j++) {
+      const v = this.sampler
+        ? this.sampler.beta(alpha[j], beta[j])
+        : alpha[j] / (alpha[j] + beta[j]);
+      this.action[j] = v;
+      actions[k * 45 + j] = v;
+    }
+    this.stepper.carry(i, this.action);
+    const o = k * GESTURE_ROW;
+    const gesture = (this.gestures[i] = readGesture(b.gestures, o, this.gestures[i]));
+    const pose = out.poses.subarray(k * this.poseSize, (k + 1) * this.poseSize);
+    this.layers.compose(this.stances[i], this.action, gesture, b.gestures[o + 5], pose);
+    this.describe(pose, out.descriptions.subarray(k * 42, k * 42 + 42), this.scratch);
+  }
+}
+
+/** The models in this thread: a StepCore, its output written in place step after step. */
+export class LocalEngine implements StepEngine {
+  private readonly out: StepOutput;
+
+  constructor(
+    private readonly core: StepCore,
+    rows: number,
+    poseSize: number,
+  ) {
+    this.out = createOutput(rows, poseSize);
+  }
+
+  get fused(): boolean {
+    return this.core.fused;
+  }
+
+  get movingJoints(): Int32Array {
+    return this.core.movingJoints;
+  }
+
+  async run(batch: StepBatch): Promise<StepOutput> {
+    await this.core.run(batch, this.out);
+    return this.out;
+  }
+
+  reset(row: number, start: Float32Array): void {
+    this.core.reset(row, start);
+  }
+
+  inferOnly(): Promise<void> {
+    return this.core.inferOnly();
+  }
+
+  dispose(): void {}
+}

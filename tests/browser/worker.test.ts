@@ -1,0 +1,115 @@
+/**
+ * `worker: true` in Chromium, on the built measurement page (web/bench/): a point gives the
+ * in-thread poses and end event, errors are the in-thread ones, and what a frame costs the
+ * page's thread for 1 and 64 agents either way. The page is served cross-origin isolated, so
+ * performance.now() resolves microseconds rather than a tenth of a millisecond.
+ */
+import { join } from 'node:path';
+import type { Browser, Page } from 'playwright-core';
+import { preview, type PreviewServer } from 'vite';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { repoRoot } from '../ts/helpers.ts';
+import { browserMissing, closePreview, launchChromium } from './chromium.ts';
+
+const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
+const missing = browserMissing();
+const skip = missing !== null && !mustRun;
+if (skip) console.warn(`skipping the worker's browser tests: ${missing}`);
+
+interface Timing {
+  median: number;
+  p99: number;
+  runs: number;
+}
+interface FrameCost {
+  step: Timing;
+  pool: Timing;
+  binding: Timing;
+}
+
+describe.skipIf(skip)('a pool with its models in a Web Worker (Chromium)', () => {
+  let server: PreviewServer;
+  let browser: Browser;
+  let page: Page;
+  const errors: string[] = [];
+  const bench = <T>(f: string, ...args: unknown[]) =>
+    page.evaluate(
+      ([f, args]) => (window as any).rlanimateBench[f as string](...(args as unknown[])),
+      [f, args] as const,
+    ) as Promise<T>;
+
+  beforeAll(async () => {
+    server = await preview({
+      root: join(repoRoot, 'web'),
+      configFile: join(repoRoot, 'vite.config.ts'),
+      preview: {
+        port: 0,
+        host: '127.0.0.1',
+        headers: {
+          'Cross-Origin-Opener-Policy': 'same-origin',
+          'Cross-Origin-Embedder-Policy': 'require-corp',
+        },
+      },
+      logLevel: 'error',
+    });
+    browser = await launchChromium();
+    page = await browser.newPage();
+    page.on('pageerror', (e) => errors.push(String(e)));
+    page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+    await page.goto(new URL('bench/', server.resolvedUrls!.local[0]).href);
+    await page.waitForFunction(() => (window as any).rlanimateBench, null, { timeout: 30_000 });
+  }, 60_000);
+
+  afterAll(async () => {
+    await browser?.close();
+    await closePreview(server);
+  });
+
+  it('is served cross-origin isolated (microsecond timers)', async () => {
+    expect(await page.evaluate(() => crossOriginIsolated)).toBe(true);
+  });
+
+  it('a point gives the in-thread poses step for step (within 1e-5) and its end event', async () => {
+    type Trace = { poses: number[][]; ends: { frames: number; interrupted: boolean }[] };
+    // Behind and to the left: the point turns first, so the heading is compared too.
+    const [here, there] = await Promise.all(
+      [false, true].map((w) => bench<Trace>('pointTrace', w, [0.8, 0.4, -1.5], 24)),
+    );
+    expect(there.ends).toEqual(here.ends);
+    expect(there.ends).toHaveLength(1);
+    expect(there.ends[0]).toMatchObject({ frames: 24, interrupted: false });
+    expect(there.poses.length).toBe(here.poses.length);
+    const worst = Math.max(
+      ...here.poses.flatMap((p, k) => p.map((v, j) => Math.abs(v - there.poses[k][j]))),
+    );
+    console.log(`worker vs in-thread, ${here.poses.length} steps: worst difference ${worst}`);
+    expect(worst).toBeLessThan(1e-5);
+  }, 60_000);
+
+  it('gives the in-thread errors: an unknown style, a model file that does not match, one missing', async () => {
+    const here = await bench<Record<string, string | null>>('errors', false);
+    const there = await bench<Record<string, string | null>>('errors', true);
+    console.log('errors in a worker:', there);
+    for (const k of ['style', 'corrupt', 'missing']) expect(here[k]).toBeTruthy();
+    expect(here.corrupt).toMatch(/^ManifestError: .*does not match agent\.json/);
+    expect(there).toEqual(here);
+  }, 60_000);
+
+  it("costs the page's thread less per frame with the worker, for 1 and 64 agents", async () => {
+    const ms = (t: Timing) => `${t.median.toFixed(3)} ms (p99 ${t.p99.toFixed(3)})`;
+    const costs: Record<string, FrameCost> = {};
+    for (const size of [1, 64])
+      for (const worker of [false, true]) {
+        const c = await bench<FrameCost>('frameCost', size, worker, 90, 30);
+        costs[`${size}/${worker}`] = c;
+        console.log(
+          `${size} agents, ${worker ? 'worker   ' : 'in-thread'}: step ${ms(c.step)}, page's thread ${ms(c.pool)} + binding ${ms(c.binding)}`,
+        );
+        for (const t of [c.step, c.pool, c.binding]) expect(t.median).toBeGreaterThan(0);
+      }
+    // The worker must take the models off the page's thread: well under the in-thread cost.
+    for (const size of [1, 64])
+      expect(costs[`${size}/true`].pool.median).toBeLessThan(costs[`${size}/false`].pool.median);
+    expect(errors).toEqual([]);
+  }, 120_000);
+});
