@@ -1,11 +1,9 @@
 /**
- * The agent's files for the page. agent.json is read and checked first, before the ONNX files,
- * so that the characters stand in its rest pose (and idle around it) while the models load; the
- * reader keeps each file it fetched, so the pool and the style fit's own models reuse them.
+ * The agent's files for the page: the reader keeps each file it fetched, so that agent.json, read
+ * first for the rest pose the characters stand in while the models load, and the files the pool
+ * and the style fit's own models open are fetched once.
  */
-import { ManifestError, checkManifest, type AgentManifest } from '../src/agent/manifest.ts';
 import type { ModelReader } from '../src/agent/sessions.ts';
-import type { Rig } from '../src/rig/rig.ts';
 
 /** `read`, fetching each file once (a failed fetch is tried again next time). */
 export function cachedReader(read: ModelReader): ModelReader {
@@ -19,16 +17,4 @@ export function cachedReader(read: ModelReader): ModelReader {
     }
     return got;
   };
-}
-
-/** agent.json, parsed and checked against the rig (a ManifestError names the problem). */
-export async function readManifest(read: ModelReader, rig: Rig): Promise<AgentManifest> {
-  const text = new TextDecoder().decode(await read('agent.json'));
-  let parsed: unknown;
-  try {
-    parsed = JSON.parse(text);
-  } catch (e) {
-    throw new ManifestError(`agent.json is not valid JSON (${(e as Error).message})`);
-  }
-  return checkManifest(parsed, rig);
 }

@@ -9,7 +9,7 @@ import { AgentPool } from '../src/agent/index.ts';
 import { restPoseOf } from '../src/agent/startPose.ts';
 import type { Arm } from '../src/rig/objective.ts';
 import { canonicalRig as rig } from '../src/rig/index.ts';
-import { readManifest } from './agentFiles.ts';
+import { readManifest } from '../src/agent/sessions.ts';
 import { fetchCharacter } from './characters.ts';
 import { enableGestures, wireUi } from './controls.ts';
 import { addCharacter, replaceCharacter, useIdle } from './demoCharacters.ts';

@@ -35,7 +35,7 @@ export interface PoolOptions {
   aimCorrection?: boolean;
   /** Use the fused step model where the manifest has one (default); false runs the three files. */
   fused?: boolean;
-  /** The most steps one update() runs (default 4); time owed beyond them is dropped. */
+  /** The most steps one update() runs (default 8, a frame of up to 267 ms); time owed beyond them is dropped. */
   maxStepsPerUpdate?: number;
   /**
    * Run the models (their state, onnxruntime, the display layers) in a Web Worker, so that a
@@ -86,7 +86,7 @@ export class AgentPool implements AgentHost {
     this.conditionLayout = new ConditionLayout(m);
     this.restPose = restPoseOf(m, rig);
     this.movingJoints = engine.movingJoints;
-    this.clock = new StepClock(1 / m.fps, options.maxStepsPerUpdate ?? 4);
+    this.clock = new StepClock(1 / m.fps, options.maxStepsPerUpdate ?? 8);
     this.actions = new Float32Array(this.n * 45);
     this.batch = new BatchWriter(this.n, this.conditionLayout.size, this.restPose.length);
     this.defaultFrames = defaultFrames(m);

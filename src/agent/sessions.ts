@@ -64,7 +64,8 @@ function configureOrt(): void {
   configured = true;
 }
 
-async function readManifest(read: ModelReader, rig: Rig): Promise<AgentManifest> {
+/** agent.json, parsed and checked against the rig (a ManifestError names the problem). */
+export async function readManifest(read: ModelReader, rig: Rig): Promise<AgentManifest> {
   const text = new TextDecoder().decode(await read('agent.json'));
   let parsed: unknown;
   try {

@@ -13,6 +13,22 @@ import type { Browser, Page } from 'playwright-core';
 import type { PreviewServer } from 'vite';
 
 export const CHROMIUM = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
+/** Headless, software WebGL, nothing fetched beyond the page. */
+export const CHROMIUM_ARGS = [
+  '--headless',
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+  '--use-angle=swiftshader',
+  '--enable-unsafe-swiftshader',
+];
+/** The headers that make a page cross-origin isolated (microsecond performance.now()). */
+export const CROSS_ORIGIN_ISOLATED = {
+  'Cross-Origin-Opener-Policy': 'same-origin',
+  'Cross-Origin-Embedder-Policy': 'require-corp',
+};
 /** The package's root: src/bench/ is two folders below it. */
 const root = fileURLToPath(new URL('../../', import.meta.url));
 
@@ -53,25 +69,13 @@ export async function openBrowser(): Promise<BrowserSession> {
     preview: {
       port: 0,
       host: '127.0.0.1',
-      headers: {
-        'Cross-Origin-Opener-Policy': 'same-origin',
-        'Cross-Origin-Embedder-Policy': 'require-corp',
-      },
+      headers: CROSS_ORIGIN_ISOLATED,
     },
     logLevel: 'error',
   });
   const browser = await chromium.launch({
     executablePath: CHROMIUM,
-    args: [
-      '--headless',
-      '--no-sandbox',
-      '--disable-gpu',
-      '--disable-background-networking',
-      '--disable-component-update',
-      '--disable-sync',
-      '--use-angle=swiftshader',
-      '--enable-unsafe-swiftshader',
-    ],
+    args: CHROMIUM_ARGS,
   });
   return {
     browser,

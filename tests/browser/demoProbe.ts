@@ -132,7 +132,7 @@ const FIRST_STEP_M = 0.01;
 /**
  * How far the body's bones (the fingers apart) move beyond what the idle and the agent's first
  * steps move them, from the last idle frame before the gesture that starts after frame `from`
- * to the gesture's first drawn frame (at most 4 steps in: the pool runs no more a frame): a
+ * to the gesture's first drawn frame (at most maxStepsPerUpdate steps in): a
  * gesture starts from the pose the idle is in.
  */
 export function startJump(all: ProbedFrame[], from: number): number {

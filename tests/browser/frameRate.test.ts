@@ -3,7 +3,7 @@
  * time whatever rate the page draws at. The rate is lowered by a gate on requestAnimationFrame
  * (installed before the page's scripts: a callback runs only on display frames at least the
  * gate's interval apart) and by CDP's CPU throttling. Below maxStepsPerUpdate steps a frame
- * (4 / 30 s, 7.5 fps) the pool's clock drops the time it owes beyond the cap and counts it, so
+ * (8 / 30 s, 3.75 fps) the pool's clock drops the time it owes beyond the cap and counts it, so
  * there the gesture lasts longer, by the dropped steps.
  */
 import type { CDPSession, Page } from 'playwright-core';
@@ -13,7 +13,7 @@ import { DemoSession, skipDemo, skipReason } from './demoPage.ts';
 if (skipDemo) console.warn(`skipping browser tests: ${skipReason}`);
 
 /** The pool's default cap on steps per update (PoolOptions.maxStepsPerUpdate). */
-const CAP = 4;
+const CAP = 8;
 const STEP_S = 1 / 30;
 
 /** Runs in the page before its scripts: rAF callbacks wait for a frame `__rafGateMs` after the last let through. */
@@ -131,6 +131,7 @@ describe.skipIf(skipDemo)('gesture timing at any frame rate, in Chromium', () =>
       ['rAF every 50 ms', 1, 50],
       ['rAF every 100 ms', 1, 100],
       ['rAF every 200 ms', 1, 200],
+      ['rAF every 400 ms', 1, 400],
       ['CPU 4x', 4, 0],
       ['CPU 6x', 6, 0],
     ];
@@ -156,7 +157,7 @@ describe.skipIf(skipDemo)('gesture timing at any frame rate, in Chromium', () =>
     // The gate and the throttling did lower the rate, through the cap.
     const fps = results.map((r) => r.t.fps);
     expect(Math.max(...fps)).toBeGreaterThan(2 * Math.min(...fps));
-    expect(results.find((r) => r.label === 'rAF every 200 ms')!.t.dropped).toBeGreaterThan(0);
+    expect(results.find((r) => r.label === 'rAF every 400 ms')!.t.dropped).toBeGreaterThan(0);
     expect(demo.errors).toEqual([]);
   }, 60_000);
 });

@@ -10,6 +10,7 @@ import { preview, type PreviewServer } from 'vite';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { repoRoot } from '../ts/helpers.ts';
 import { browserMissing, closePreview, launchChromium } from './chromium.ts';
+import { CROSS_ORIGIN_ISOLATED } from '../../src/bench/browserPage.ts';
 
 const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
 const missing = browserMissing();
@@ -45,10 +46,7 @@ describe.skipIf(skip)('a pool with its models in a Web Worker (Chromium)', () =>
       preview: {
         port: 0,
         host: '127.0.0.1',
-        headers: {
-          'Cross-Origin-Opener-Policy': 'same-origin',
-          'Cross-Origin-Embedder-Policy': 'require-corp',
-        },
+        headers: CROSS_ORIGIN_ISOLATED,
       },
       logLevel: 'error',
     });
