@@ -1,7 +1,18 @@
-"""Prints the pass/fail/skip counts of each JUnit XML report and their total."""
+"""Prints the pass/fail/skip counts of each JUnit XML report and their total, and each skipped test
+with the reason its report gives (the tests also print why they skip as they start)."""
 
 import sys
 import xml.etree.ElementTree as ET
+
+
+def skips(root: ET.Element) -> list[str]:
+    out = []
+    for case in root.iter("testcase"):
+        skipped = case.find("skipped")
+        if skipped is not None:
+            reason = (skipped.get("message") or skipped.text or "").strip() or "no reason in the report"
+            out.append(f"  skipped: {case.get('classname', '')} > {case.get('name', '')}: {reason}")
+    return out
 
 
 def counts(path: str) -> tuple[int, int, int]:
@@ -10,6 +21,8 @@ def counts(path: str) -> tuple[int, int, int]:
     except (OSError, ET.ParseError) as e:
         print(f"{path}: no report ({e})")
         return 0, 1, 0
+    for line in skips(root):
+        print(line)
     suites = [root] if root.tag == "testsuite" else root.iter("testsuite")
     tests = failed = skipped = 0
     for s in suites:
