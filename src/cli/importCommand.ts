@@ -3,6 +3,7 @@ import { join } from 'node:path';
 import { parseArgs } from 'node:util';
 import {
   importBatch,
+  nearCopyReport,
   reportLines,
   type Rejection,
   type SourceFile,
@@ -64,13 +65,7 @@ export async function importCommand(argv: string[]): Promise<CommandResult> {
       skeleton: `${c.info.scheme} '${c.info.prefix}'`,
     })),
     rejected: result.rejected,
-    nearCopies: result.groups
-      .filter((g) => g.members.length > 1)
-      .map((g) => ({
-        styleGroup: g.styleGroup,
-        type: g.type,
-        files: g.members.map((c) => c.clip.provenance.source),
-      })),
+    nearCopies: nearCopyReport(result.groups),
   };
   const reportPath = join(values.out, 'import-report.json');
   writeFileSync(`${reportPath}.tmp-${process.pid}`, JSON.stringify(report, null, 1) + '\n');

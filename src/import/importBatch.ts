@@ -36,6 +36,17 @@ export function rejectionReason(e: unknown): string {
   return `importer error (please report it): ${(e as Error)?.message ?? String(e)}`;
 }
 
+/** The groups of two or more near-copies, by their source files, for an import report. */
+export function nearCopyReport(groups: BatchResult['groups']) {
+  return groups
+    .filter((g) => g.members.length > 1)
+    .map((g) => ({
+      styleGroup: g.styleGroup,
+      type: g.type,
+      files: g.members.map((c) => c.clip.provenance.source),
+    }));
+}
+
 /** Groups near-copies of each gesture type and sets every clip's style group to its group's. */
 export function groupNearCopies(rig: Rig, imported: ImportedClip[]): BatchResult['groups'] {
   const groups: BatchResult['groups'] = [];

@@ -20,7 +20,7 @@ import type { Arm } from '../rig/objective.ts';
 import type { Rig } from '../rig/rig.ts';
 import { mirrorClip, reaimClip, rescaleWave } from './augment.ts';
 import { WAVE_MIN_REVERSALS, type ClipFlag } from './flags.ts';
-import type { BatchResult } from './importBatch.ts';
+import { nearCopyReport, type BatchResult } from './importBatch.ts';
 import type { ImportedClip } from './importFile.ts';
 
 const PER_TYPE = 50;
@@ -185,13 +185,7 @@ export function importedDataset(
     data: { train, test, seen },
     report: {
       groups: { point: pointGroups.length, wave: waveGroups.length },
-      nearCopies: batch.groups
-        .filter((g) => g.members.length > 1)
-        .map((g) => ({
-          styleGroup: g.styleGroup,
-          type: g.type,
-          files: g.members.map((c) => c.clip.provenance.source),
-        })),
+      nearCopies: nearCopyReport(batch.groups),
       flagged,
       test: test.map((c) => c.name),
       augmentation,
