@@ -94,18 +94,16 @@ export async function datasetCommand(argv: string[]): Promise<string> {
   }
   // The contact sheets are drawn by the Python side (matplotlib), when its environment is there.
   let contactSheet: string[] | string =
-    `not drawn (run: ${PYTHON} -m rlanimate.contact_sheet ${values.out})`;
+    `not drawn (run: ${PYTHON} -m rlanimate.contact_sheet ${values.out} --split train test)`;
   if (!values['no-contact-sheet'] && existsSync(PYTHON)) {
-    contactSheet = ['train', 'test'].map((split) => {
-      const r = spawnSync(
-        PYTHON,
-        ['-m', 'rlanimate.contact_sheet', values.out!, '--split', split],
-        {
-          encoding: 'utf8',
-        },
-      );
-      return r.status === 0 ? r.stdout.trim() : `failed: ${r.stderr.trim().split('\n').pop()}`;
-    });
+    // Both splits in one process: the interpreter and its imports cost seconds each start.
+    const r = spawnSync(
+      PYTHON,
+      ['-m', 'rlanimate.contact_sheet', values.out!, '--split', 'train', 'test'],
+      { encoding: 'utf8' },
+    );
+    contactSheet =
+      r.status === 0 ? r.stdout.trim().split('\n') : `failed: ${r.stderr.trim().split('\n').pop()}`;
   }
   return JSON.stringify({ out: values.out, contactSheet, ...summary });
 }

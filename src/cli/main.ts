@@ -39,11 +39,16 @@ const usage = [
   `  ${fuzzUsage}`,
 ].join('\n');
 
+/** Where a command's output and its one-line errors go: process.stdout and process.stderr. */
+export interface Output {
+  write(text: string): unknown;
+}
+
 /** Runs one command; returns the exit code. */
 export async function run(
   argv: string[],
-  out = process.stdout,
-  err = process.stderr,
+  out: Output = process.stdout,
+  err: Output = process.stderr,
 ): Promise<number> {
   const [name, ...rest] = argv;
   if (name === undefined || name === '--help' || name === '-h') {

@@ -111,8 +111,9 @@ export function createMannequin(
     new Matrix4().makeTranslation(world[head].x, world[head].y + 0.09, world[head].z + 0.01),
   );
   add(skull, head);
-  const geometry = mergeGeometries(parts.map((g) => g.toNonIndexed()));
-  geometry.computeVertexNormals();
+  // Indexed, each part keeping its own smooth normals: a third of the vertices a triangle soup
+  // would have, which is what a software renderer's cost follows.
+  const geometry = mergeGeometries(parts);
   const material = new MeshStandardMaterial({
     color: options.color ?? 0x8a9bb0,
     roughness: 0.55,

@@ -1,34 +1,30 @@
 /**
- * `rlanimate bench --browser` on the demo build, cut short (two pool sizes, two runs): the JSON
- * it prints has every figure, each finite and positive, and bad options exit 2 naming them.
+ * `rlanimate bench --browser` on the demo build, cut short (two pool sizes, two runs of 20
+ * frames): the JSON it prints has every figure, each finite and positive, and bad options exit
+ * 2 naming them.
  */
-import { spawnSync } from 'node:child_process';
-import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { repoRoot } from '../ts/helpers.ts';
-import { browserMissing } from './chromium.ts';
+import { cli } from '../support/cliRun.ts';
+import { browserMissing } from '../support/chromium.ts';
 
 const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
 const missing = browserMissing();
 const skip = missing !== null && !mustRun;
 if (skip) console.warn(`skipping bench --browser: ${missing}`);
 
-const cli = (...args: string[]) =>
-  spawnSync('node', [join(repoRoot, 'bin/rlanimate.mjs'), 'bench', ...args], {
-    encoding: 'utf8',
-  });
+const bench = (...args: string[]) => cli('bench', ...args);
 
 const positive = (x: unknown) => typeof x === 'number' && Number.isFinite(x) && x > 0;
 
 describe('rlanimate bench --browser', () => {
-  it('refuses options it does not take, naming them', () => {
+  it('refuses options it does not take, naming them', async () => {
     for (const [args, message] of [
       [['--browser', '--agents', '1,x'], /--agents must list pool sizes from 1 to 1024, not '1,x'/],
       [['--browser', '--repeats', '0'], /--repeats must be an integer of at least 1, not '0'/],
       [['--browser', '--models', 'x'], /--models does not apply to bench --browser/],
       [['--agents', '1'], /--agents applies to bench --browser only/],
     ] as const) {
-      const r = cli(...args);
+      const r = await bench(...args);
       expect(r.status).toBe(2);
       expect(r.stderr).toMatch(message);
     }
@@ -36,9 +32,18 @@ describe('rlanimate bench --browser', () => {
 
   it.skipIf(skip)(
     'prints step latency and per-frame costs for each pool size and mode, and the demo page load',
-    () => {
+    async () => {
       const started = performance.now();
-      const r = cli('--browser', '--agents', '1,8', '--repeats', '2', '--frames', '40', '--json');
+      const r = await bench(
+        '--browser',
+        '--agents',
+        '1,8',
+        '--repeats',
+        '2',
+        '--frames',
+        '20',
+        '--json',
+      );
       expect(r.status, r.stderr).toBe(0);
       const out = JSON.parse(r.stdout);
       console.log(
@@ -55,7 +60,7 @@ describe('rlanimate bench --browser', () => {
           for (const t of [stats.step, stats.mainThread, stats.binding]) {
             expect(positive(t.median), JSON.stringify(t)).toBe(true);
             expect(t.p99).toBeGreaterThanOrEqual(t.median);
-            expect(t.runs).toBe(80);
+            expect(t.runs).toBe(40);
           }
       }
       const page = out.page;

@@ -129,6 +129,9 @@ describe.skipIf(skipDemo)('demo in Chromium', () => {
   }, 90_000);
 
   it('a click on the back wall behind the character turns it to face the spot, then points', async () => {
+    // In the default style: the test above leaves another, whose finger misses by tens of
+    // degrees at the lamp, and by more or less with the idle's phase at the click.
+    await page.selectOption('#point-style', manifest.defaultStyles.point);
     await waitIdle();
     const spot = [0.3, 2.3, -1.2];
     const [x, y] = await page.evaluate((p) => {
@@ -155,9 +158,7 @@ describe.skipIf(skipDemo)('demo in Chromium', () => {
     );
     expect(off).toBeLessThan(3);
     expect(result.interrupted).toBe(false);
-    // Measured on screen over the idle: 0.14 degrees in the default style, 12.7 in the style the
-    // test above picks (which measures 37 at the lamp, in front, with no turn).
-    expect(result.fingerErrorDeg).toBeLessThan(20);
+    expect(result.fingerErrorDeg).toBeLessThan(5);
     await waitIdle();
   }, 90_000);
 
@@ -209,13 +210,18 @@ describe.skipIf(skipDemo)('demo in Chromium', () => {
     expect(weights.slice(lastFull + 1).some((w) => w > 0 && w < 1)).toBe(true);
     expect(startJump(await frames(), from)).toBeLessThan(0.01);
     expect(span(run, 'RightHand')).toBeGreaterThan(0.2);
-    // Handed back: the idle again, the hand back where the idle keeps it.
+    // Handed back: the idle again, the hand back where the idle keeps it (its sway moves the
+    // hand by centimetres over its 8 s loop, and the gesture ends at another phase of it; a
+    // hand left up would be tens of centimetres off).
     expect(run.at(-1)!.weight).toBe(0);
-    expect(distance(run.at(-1)!.joints.RightHand, restHand)).toBeLessThan(0.05);
+    expect(distance(run.at(-1)!.joints.RightHand, restHand)).toBeLessThan(0.08);
   }, 90_000);
 
   it('the embedding page idles, then points over the idle at a click', async () => {
-    const embed = await browser.newPage({ viewport: { width: 800, height: 600 } });
+    const embed = await browser.newPage({
+      viewport: { width: 800, height: 600 },
+      deviceScaleFactor: 0.25, // as the demo's pages in these tests: see demoPage.ts
+    });
     const embedErrors: string[] = [];
     embed.on('pageerror', (e) => embedErrors.push(String(e)));
     embed.on('console', (m) => m.type() === 'error' && embedErrors.push(m.text()));

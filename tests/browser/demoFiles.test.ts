@@ -1,15 +1,15 @@
 /**
  * The built demo in Debian's Chromium given files: a Mixamo idle clip played and gestured over, a
- * style imported from a Mixamo pointing clip, files it cannot use, and the finger error on a
- * loaded X Bot against the test's own measurement; the screenshot at a hold, written to
- * test-results/demo.png.
+ * style imported from a Mixamo pointing clip, files it cannot use, and the finger on a loaded
+ * X Bot at six targets against the test's own measurement; the screenshot at a hold, at full
+ * resolution on a page of its own, written to test-results/demo.png.
  */
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { repoRoot } from '../ts/helpers.ts';
-import { mixamo } from '../ts/mixamoData.ts';
+import { repoRoot } from '../support/helpers.ts';
+import { mixamo } from '../support/mixamoData.ts';
 import {
   DemoSession,
   idleClip,
@@ -20,7 +20,21 @@ import {
   skipReason,
   xbot,
 } from './demoPage.ts';
-import { angleDeg, first, largestMove, startJump, sub, tPosed } from './demoProbe.ts';
+import { angleDeg, first, largestMove, startJump, sub, tPosed, type P3 } from './demoProbe.ts';
+
+/** World points in front of the character (it stands at the origin facing +Z). */
+const XBOT_TARGETS: P3[] = [
+  [0.9, 2.1, 1.0],
+  [-1.2, 1.0, 2.0],
+  [0.4, 2.4, 2.5],
+  [-0.5, 0.9, 2.5],
+  [1.5, 1.7, 2.5],
+];
+
+const median = (xs: number[]) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
 
 if (skipDemo) console.warn(`skipping browser tests: ${skipReason}`);
 else if (noShared) console.warn(`skipping the demo's tests of Mixamo files: ${mixamo} not found`);
@@ -182,7 +196,7 @@ describe.skipIf(skipDemo)('demo in Chromium', () => {
   });
 
   it.skipIf(noShared)(
-    "on a loaded X Bot the panel's finger error is the one its own bones show (within 1 degree)",
+    'on a loaded X Bot the finger points within 3 degrees (median) on its own bones, and the panel shows that error',
     async () => {
       await page.setInputFiles('#character-file', xbot);
       await page.waitForFunction(
@@ -190,40 +204,76 @@ describe.skipIf(skipDemo)('demo in Chromium', () => {
         null,
         { timeout: 60_000 },
       );
-      await waitIdle();
-      const from = await currentFrame();
-      const [x, y] = await screenOf('lamp');
-      await page.mouse.click(x, y);
-      await waitResult();
-      const result = await page.evaluate(() => (window as any).rlanimateDemo.lastResult);
-      const drawn = (await framesSince(from)).filter((f) =>
-        f.characters[0]?.label.includes('xbot'),
-      );
-      expect(drawn.some((f) => tPosed(f.characters[0]))).toBe(false);
-      // The test's own measurement: at the drawn frame nearest the hold, the X Bot's Index1 to
-      // Index4 bones against the clicked point (the marker).
-      const side = result.arm === 'left' ? 'Left' : 'Right';
-      const apex = result.finger.apexStep;
-      const holding = drawn.filter((f) => f.characters[0].step !== null);
-      const nearest = holding.reduce((best, f) =>
-        Math.abs(f.characters[0].step! - apex) <= Math.abs(best.characters[0].step! - apex)
-          ? f
-          : best,
-      );
-      const bones = nearest.characters[0].joints;
-      const base = bones[`${side}HandIndex1`];
-      const measured = angleDeg(sub(bones[`${side}HandIndex4`], base), sub(nearest.marker!, base));
-      const panel = Number(
-        (await page.$eval('#m-pointing', (e) => e.textContent))!.replace('°', ''),
-      );
-      console.log(
-        `X Bot, lamp: panel ${panel.toFixed(1)} deg, the test's measurement ${measured.toFixed(2)} deg (step ${nearest.characters[0].step}, apex ${apex})`,
-      );
-      expect(Math.abs(panel - measured)).toBeLessThan(1);
+      // A click on the lamp, then targets spread in front of it (left and right, high and low,
+      // 1 to 3 m out): at the drawn frame nearest each hold, the angle between the X Bot's
+      // Index1 to Index4 bones and the line from Index1 to the target is the test's own
+      // measurement, against the panel's number.
+      const rows: { target: string; measured: number; panel: number }[] = [];
+      for (const target of [null, ...XBOT_TARGETS]) {
+        await waitIdle();
+        const from = await currentFrame();
+        if (target) {
+          const refused = await page.evaluate(
+            (t) => (window as any).rlanimateDemo.pointAt(t[0], t[1], t[2]),
+            target,
+          );
+          expect(refused).toBeNull();
+        } else {
+          const [x, y] = await screenOf('lamp');
+          await page.mouse.click(x, y);
+        }
+        await waitResult();
+        const result = await page.evaluate(() => (window as any).rlanimateDemo.lastResult);
+        const drawn = (await framesSince(from)).filter((f) =>
+          f.characters[0]?.label.includes('xbot'),
+        );
+        expect(drawn.some((f) => tPosed(f.characters[0]))).toBe(false);
+        const side = result.arm === 'left' ? 'Left' : 'Right';
+        const apex = result.finger.apexStep;
+        const nearest = drawn
+          .filter((f) => f.characters[0].step !== null)
+          .reduce((best, f) =>
+            Math.abs(f.characters[0].step! - apex) <= Math.abs(best.characters[0].step! - apex)
+              ? f
+              : best,
+          );
+        const bones = nearest.characters[0].joints;
+        const base = bones[`${side}HandIndex1`];
+        const measured = angleDeg(
+          sub(bones[`${side}HandIndex4`], base),
+          sub(target ?? nearest.marker!, base),
+        );
+        const panel = Number(
+          (await page.$eval('#m-pointing', (e) => e.textContent))!.replace('°', ''),
+        );
+        const name = target ? `(${target.join(', ')})` : 'the lamp';
+        console.log(
+          `X Bot at ${name}, ${side.toLowerCase()} arm: ${measured.toFixed(2)} deg on its bones, panel ${panel.toFixed(1)} (step ${nearest.characters[0].step}, apex ${apex})`,
+        );
+        rows.push({ target: name, measured, panel });
+      }
+      const m = median(rows.map((r) => r.measured));
+      console.log(`X Bot: median ${m.toFixed(2)} deg over ${rows.length} targets`);
+      for (const r of rows) expect(Math.abs(r.panel - r.measured), r.target).toBeLessThan(1);
+      expect(m).toBeLessThanOrEqual(3);
       expect(errors).toEqual([]);
     },
-    120_000,
+    240_000,
   );
+});
+
+describe.skipIf(skipDemo)('the demo at full resolution in Chromium', () => {
+  let page: Page;
+  const demo = new DemoSession();
+  const { screenOf, waitIdle, waitResult } = demo;
+
+  beforeAll(async () => {
+    // The screenshot is for a person to look at: every pixel, the default character.
+    await demo.open(undefined, { scale: 1 });
+    ({ page } = demo);
+  }, 120_000);
+
+  afterAll(() => demo.close());
 
   it('in its screenshot at the hold, the visible finger points within 5 degrees of the marker drawn on the lamp', async () => {
     await waitIdle();

@@ -7,9 +7,9 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Browser, Page } from 'playwright-core';
 import type { PreviewServer } from 'vite';
-import { repoRoot } from '../ts/helpers.ts';
-import { haveShared, mixamo, requireShared } from '../ts/mixamoData.ts';
-import { CHROMIUM, browserMissing, closePreview, launchChromium, previewDemo } from './chromium.ts';
+import { repoRoot } from '../support/helpers.ts';
+import { haveShared, mixamo, requireShared } from '../support/mixamoData.ts';
+import { CHROMIUM, browserMissing, closePreview, launchChromium, previewDemo } from '../support/chromium.ts';
 import { PROBED, installProbe, type ProbedFrame } from './demoProbe.ts';
 
 const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
@@ -27,6 +27,45 @@ export const xbot = join(mixamo, 'characters', 'xbot-002f8d26.glb');
 export const shippedManifest = () =>
   JSON.parse(readFileSync(join(repoRoot, 'public/models/agent.json'), 'utf8'));
 
+/**
+ * Runs in the page before its scripts: rAF callbacks wait for a display frame `__rafGateMs`
+ * after the last one let through (0: every frame).
+ */
+export function installRafGate(gateMs: number): void {
+  const w = window as any;
+  const real = w.requestAnimationFrame.bind(w);
+  w.__rafGateMs = gateMs;
+  // One decision per display frame, so that every loop (the demo's, the probe's) sees the same frames.
+  let open = -Infinity;
+  let decidedAt = NaN;
+  const passes = (now: number) => {
+    if (now !== decidedAt) {
+      decidedAt = now;
+      // Display frames come at multiples of the display's period: a millisecond of slack.
+      if (now - open >= w.__rafGateMs - 1) open = now;
+    }
+    return open === now;
+  };
+  w.requestAnimationFrame = (cb: FrameRequestCallback) => {
+    const wait = (now: number) => (passes(now) ? cb(now) : real(wait));
+    return real(wait);
+  };
+}
+
+export interface DemoPageOptions {
+  /** The page's device pixel ratio. */
+  scale?: number;
+  /** The most frames a second the page draws (0: as many as it can). */
+  fps?: number;
+}
+
+/**
+ * Software WebGL costs tens of milliseconds of CPU a frame; the gestures run on the agent's own
+ * clock whatever the page draws at, so the tests draw at a quarter of the resolution and 10
+ * frames a second unless they need the pixels or the rate.
+ */
+const TEST_PAGE: Required<DemoPageOptions> = { scale: 0.25, fps: 10 };
+
 /** The demo page, the browser and server it runs in, and what the tests read from it. */
 export class DemoSession {
   server!: PreviewServer;
@@ -41,12 +80,19 @@ export class DemoSession {
    * Serves dist/web, opens the demo with the probe installed (and whatever `init` adds to the
    * page before it navigates), and waits until it has loaded.
    */
-  async open(init?: (page: Page) => Promise<unknown>): Promise<void> {
+  async open(
+    init?: (page: Page) => Promise<unknown>,
+    options: DemoPageOptions = {},
+  ): Promise<void> {
+    const { scale, fps } = { ...TEST_PAGE, ...options };
     this.server = await previewDemo();
-    const url = this.server.resolvedUrls!.local[0];
     this.browser = await launchChromium();
-    const page = await this.browser.newPage({ viewport: { width: 1100, height: 700 } });
+    const page = await this.browser.newPage({
+      viewport: { width: 1100, height: 700 },
+      deviceScaleFactor: scale,
+    });
     this.page = page;
+    await page.addInitScript(installRafGate, fps > 0 ? 1000 / fps : 0);
     page.on('console', (m) => {
       if (m.type() === 'error') this.errors.push(m.text());
     });
@@ -54,11 +100,15 @@ export class DemoSession {
     await page.addInitScript(installProbe, PROBED);
     await init?.(page);
     const start = Date.now();
-    await page.goto(url);
+    await page.goto(this.url);
     await page.waitForFunction(() => (window as any).rlanimateDemo?.phase !== 'loading', null, {
       timeout: 90_000,
     });
     this.readyMs = Date.now() - start;
+  }
+
+  get url(): string {
+    return this.server.resolvedUrls!.local[0];
   }
 
   async close(): Promise<void> {

@@ -6,7 +6,7 @@
 import type { Browser, Page } from 'playwright-core';
 import type { PreviewServer } from 'vite';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { browserMissing, closePreview, launchChromium, previewDemo } from './chromium.ts';
+import { browserMissing, closePreview, launchChromium, previewDemo } from '../support/chromium.ts';
 
 const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
 const missing = browserMissing();
@@ -24,7 +24,11 @@ describe.skipIf(skip)('the embedding page', () => {
   beforeAll(async () => {
     server = await previewDemo();
     browser = await launchChromium();
-    page = await browser.newPage({ viewport: { width: 800, height: 600 } });
+    // A quarter of the pixels, as the demo's pages in these tests: see demoPage.ts.
+    page = await browser.newPage({
+      viewport: { width: 800, height: 600 },
+      deviceScaleFactor: 0.25,
+    });
     page.on('pageerror', (e) => errors.push(String(e)));
     page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
     await page.goto(new URL('embed/', server.resolvedUrls!.local[0]).href);

@@ -16,28 +16,6 @@ if (skipDemo) console.warn(`skipping browser tests: ${skipReason}`);
 const CAP = 8;
 const STEP_S = 1 / 30;
 
-/** Runs in the page before its scripts: rAF callbacks wait for a frame `__rafGateMs` after the last let through. */
-function installRafGate(): void {
-  const w = window as any;
-  const real = w.requestAnimationFrame.bind(w);
-  w.__rafGateMs = 0;
-  // One decision per display frame, so that every loop (the demo's, the probe's) sees the same frames.
-  let open = -Infinity;
-  let decidedAt = NaN;
-  const passes = (now: number) => {
-    if (now !== decidedAt) {
-      decidedAt = now;
-      // Display frames come at multiples of the display's period: a millisecond of slack.
-      if (now - open >= w.__rafGateMs - 1) open = now;
-    }
-    return open === now;
-  };
-  w.requestAnimationFrame = (cb: FrameRequestCallback) => {
-    const wait = (now: number) => (passes(now) ? cb(now) : real(wait));
-    return real(wait);
-  };
-}
-
 interface Timed {
   frames: number;
   turnFrames: number;
@@ -98,7 +76,8 @@ describe.skipIf(skipDemo)('gesture timing at any frame rate, in Chromium', () =>
   const results: { label: string; t: Timed }[] = [];
 
   beforeAll(async () => {
-    await demo.open((page) => page.addInitScript(installRafGate));
+    // Every frame the display gives, until a condition below gates it.
+    await demo.open(undefined, { fps: 0 });
     // Software WebGL costs by the pixel: a small view lets a loaded machine draw near the
     // display's rate, so that the gate and the throttling, not the machine, set the rate.
     await demo.page.setViewportSize({ width: 240, height: 160 });
@@ -121,7 +100,7 @@ describe.skipIf(skipDemo)('gesture timing at any frame rate, in Chromium', () =>
     return t;
   };
 
-  it('lasts frames / 30 s within 10% wherever no step is dropped, and accounts for the time where some are', async () => {
+  it('lasts frames / 30 s within 10% (or two frames) wherever no step is dropped, and accounts for the time where some are', async () => {
     expect(
       await demo.page.evaluate(() => (window as any).rlanimateDemo.phase),
       await demo.statusText(),
@@ -141,17 +120,20 @@ describe.skipIf(skipDemo)('gesture timing at any frame rate, in Chromium', () =>
     for (const { label, t } of results) {
       expect(t.interrupted, label).toBe(false);
       const expected = (t.frames + t.turnFrames) * STEP_S;
+      // The call and the end are seen at drawn frames only, so either end of the measurement
+      // can be off by up to a frame: 10%, or two of the longest frames where that is more.
+      const slack = Math.max(0.1 * expected, 2 * t.longestFrameS);
       // No frame longer than the cap's steps owes more than the cap: nothing to drop.
       if (t.longestFrameS < CAP * STEP_S * 0.97) expect(t.dropped, label).toBe(0);
       if (t.dropped === 0) {
-        expect(Math.abs(t.wallS - expected) / expected, label).toBeLessThanOrEqual(0.1);
+        expect(Math.abs(t.wallS - expected), label).toBeLessThanOrEqual(slack);
       } else {
         // Only a frame longer than the cap's steps drops time...
         expect(t.longestFrameS, label).toBeGreaterThan(CAP * STEP_S);
         // ...and what it drops is the time the gesture runs over: run or dropped, every step
         // of the wall time is accounted for.
         const accounted = (t.frames + t.turnFrames + t.dropped) * STEP_S;
-        expect(Math.abs(t.wallS - accounted) / t.wallS, label).toBeLessThanOrEqual(0.1);
+        expect(Math.abs(t.wallS - accounted), label).toBeLessThanOrEqual(slack);
       }
     }
     // The gate and the throttling did lower the rate, through the cap.

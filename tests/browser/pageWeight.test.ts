@@ -8,7 +8,7 @@ import { gzipSync } from 'node:zlib';
 import type { Browser, Page } from 'playwright-core';
 import type { PreviewServer } from 'vite';
 import { afterAll, describe, expect, it } from 'vitest';
-import { browserMissing, closePreview, launchChromium, previewDemo } from './chromium.ts';
+import { browserMissing, closePreview, launchChromium, previewDemo } from '../support/chromium.ts';
 
 const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
 /** The page's budget until ready, gzipped. */

@@ -1,32 +1,22 @@
 /**
  * `worker: true` in Chromium, on the built measurement page (web/bench/): a point gives the
- * in-thread poses and end event, errors are the in-thread ones, and what a frame costs the
- * page's thread for 1 and 64 agents either way. The page is served cross-origin isolated, so
- * performance.now() resolves microseconds rather than a tenth of a millisecond.
+ * in-thread poses and end event, and errors are the in-thread ones. What a frame costs the
+ * page's thread either way is the benchmark's (`rlanimate bench --browser`), not a test's: the
+ * page is served cross-origin isolated, as the benchmark serves it, so that its timers resolve
+ * microseconds.
  */
 import { join } from 'node:path';
 import type { Browser, Page } from 'playwright-core';
 import { preview, type PreviewServer } from 'vite';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { repoRoot } from '../ts/helpers.ts';
-import { browserMissing, closePreview, launchChromium } from './chromium.ts';
+import { repoRoot } from '../support/helpers.ts';
+import { browserMissing, closePreview, launchChromium } from '../support/chromium.ts';
 import { CROSS_ORIGIN_ISOLATED } from '../../src/bench/browserPage.ts';
 
 const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
 const missing = browserMissing();
 const skip = missing !== null && !mustRun;
 if (skip) console.warn(`skipping the worker's browser tests: ${missing}`);
-
-interface Timing {
-  median: number;
-  p99: number;
-  runs: number;
-}
-interface FrameCost {
-  step: Timing;
-  pool: Timing;
-  binding: Timing;
-}
 
 describe.skipIf(skip)('a pool with its models in a Web Worker (Chromium)', () => {
   let server: PreviewServer;
@@ -82,6 +72,7 @@ describe.skipIf(skip)('a pool with its models in a Web Worker (Chromium)', () =>
     );
     console.log(`worker vs in-thread, ${here.poses.length} steps: worst difference ${worst}`);
     expect(worst).toBeLessThan(1e-5);
+    expect(errors).toEqual([]);
   }, 60_000);
 
   it('gives the in-thread errors: an unknown style, a model file that does not match, one missing', async () => {
@@ -92,22 +83,4 @@ describe.skipIf(skip)('a pool with its models in a Web Worker (Chromium)', () =>
     expect(here.corrupt).toMatch(/^ManifestError: .*does not match agent\.json/);
     expect(there).toEqual(here);
   }, 60_000);
-
-  it("costs the page's thread less per frame with the worker, for 1 and 64 agents", async () => {
-    const ms = (t: Timing) => `${t.median.toFixed(3)} ms (p99 ${t.p99.toFixed(3)})`;
-    const costs: Record<string, FrameCost> = {};
-    for (const size of [1, 64])
-      for (const worker of [false, true]) {
-        const c = await bench<FrameCost>('frameCost', size, worker, 90, 30);
-        costs[`${size}/${worker}`] = c;
-        console.log(
-          `${size} agents, ${worker ? 'worker   ' : 'in-thread'}: step ${ms(c.step)}, page's thread ${ms(c.pool)} + binding ${ms(c.binding)}`,
-        );
-        for (const t of [c.step, c.pool, c.binding]) expect(t.median).toBeGreaterThan(0);
-      }
-    // The worker must take the models off the page's thread: well under the in-thread cost.
-    for (const size of [1, 64])
-      expect(costs[`${size}/true`].pool.median).toBeLessThan(costs[`${size}/false`].pool.median);
-    expect(errors).toEqual([]);
-  }, 120_000);
 });

@@ -42,6 +42,7 @@ def procedural_dataset(tmp_path_factory) -> Path:
         "procedural",
         "--out",
         str(out),
+        "--no-contact-sheet",
     ]
     result = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr

@@ -39,6 +39,18 @@ def t(x):
     return torch.tensor(x, dtype=torch.float64)
 
 
+@pytest.fixture(scope="module")
+def trained(procedural_dataset, tmp_path_factory):
+    """A tiny run of two epochs, its buffer, models and environment read by the tests below."""
+    return train_mod.train(
+        procedural_dataset,
+        tmp_path_factory.mktemp("practice") / "run",
+        tiny(epochs=2),
+        progress=False,
+        eval_every=0,
+    )
+
+
 def practice(dataset, **kw) -> Practice:
     clips = load_dataset(dataset, RIG).train
     return Practice(clips, RIG, tiny(**kw), torch.Generator().manual_seed(1))
@@ -187,10 +199,8 @@ def test_reaimed_clip_points_its_visible_finger_at_near_and_far_targets(procedur
     assert aimed >= 4
 
 
-def test_burn_in_runs_each_chunk_from_its_start_pose_as_a_rollout_would(procedural_dataset, tmp_path):
-    trainer = train_mod.train(
-        procedural_dataset, tmp_path / "b", tiny(epochs=2), progress=False, eval_every=0
-    )
+def test_burn_in_runs_each_chunk_from_its_start_pose_as_a_rollout_would(trained):
+    trainer = trained
     chunk = trainer.buffer.sample(4, 6, torch.Generator().manual_seed(3))
     agent, env = trainer.agent, trainer.env
     condition = agent.condition(chunk.style, chunk.start, chunk.cues).detach()
@@ -216,10 +226,8 @@ def test_burn_in_runs_each_chunk_from_its_start_pose_as_a_rollout_would(procedur
         torch.testing.assert_close(a[i], ai[0], atol=1e-5, rtol=0)
 
 
-def test_pose_terms_compare_each_pose_with_its_own_frame(procedural_dataset, tmp_path):
-    trainer = train_mod.train(
-        procedural_dataset, tmp_path / "p", tiny(epochs=2), progress=False, eval_every=0
-    )
+def test_pose_terms_compare_each_pose_with_its_own_frame(trained):
+    trainer = trained
     chunk = trainer.buffer.sample(4, 8, torch.Generator().manual_seed(5))
     env, config = trainer.env, trainer.config
     # The clips' own actions reach the clips' positions and fingers, up to the hand shape the
@@ -275,8 +283,8 @@ def test_evaluation_and_export_use_the_averaged_weights(procedural_dataset, tmp_
         TrainConfig(ema_decay=1.0)
 
 
-def test_pose_terms_are_on_by_default_and_switch_off(procedural_dataset, tmp_path):
-    on = train_mod.train(procedural_dataset, tmp_path / "on", tiny(epochs=1), progress=False, eval_every=0)
+def test_pose_terms_are_on_by_default_and_switch_off(procedural_dataset, trained, tmp_path):
+    on = trained
     off = train_mod.train(
         procedural_dataset,
         tmp_path / "off",

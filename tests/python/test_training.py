@@ -31,6 +31,17 @@ def tiny(**kw) -> TrainConfig:
     )
 
 
+@pytest.fixture(scope="module")
+def scored_run(procedural_dataset, tmp_path_factory):
+    """A tiny run scored every epoch, and the report's evaluation of it: read, never written, by
+    the export and report tests."""
+    from rlanimate.report import evaluate_run
+
+    run = tmp_path_factory.mktemp("scored") / "run"
+    train_mod.train(procedural_dataset, run, tiny(), progress=False, eval_every=1)
+    return run, evaluate_run(run, procedural_dataset)
+
+
 @pytest.mark.parametrize("variant", ["rlanimate", "single-state", "single-dynamics", "supervised"])
 def test_smoke_run_each_variant(procedural_dataset, tmp_path, variant):
     trainer = train_mod.train(
@@ -151,11 +162,10 @@ def test_cli_records_the_recipe_and_its_overrides(procedural_dataset, tmp_path, 
     assert run.training["recipe"]["overrides"] == {"seed": 4} and run.config.seed == 4
 
 
-def test_export_matches_torch_and_the_contract(procedural_dataset, tmp_path, monkeypatch):
+def test_export_matches_torch_and_the_contract(procedural_dataset, scored_run, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # the fixture names its models folder relative to here
-    train_mod.train(procedural_dataset, tmp_path / "run", tiny(), progress=False, eval_every=0)
     out = tmp_path / "models"
-    run = load_run(tmp_path / "run")
+    run = load_run(scored_run[0])
     manifest = export(run, out, {}, procedural_dataset, fixture=tmp_path / "parity.json")
     assert manifest["evaluation"]["parityMaxAbsDiff"] < 1e-4
     assert manifest["rigSha256"] == load_rig().sha256
@@ -232,11 +242,10 @@ def test_single_dynamics_export_is_refused_clearly(procedural_dataset, tmp_path)
     assert torch.isfinite(next(run.agent.parameters())).all()
 
 
-def test_report_writes_tables_figures_and_duration_curve(procedural_dataset, tmp_path):
-    from rlanimate.report import SCALES, evaluate_run, write_report
+def test_report_writes_tables_figures_and_duration_curve(procedural_dataset, scored_run, tmp_path):
+    from rlanimate.report import SCALES, write_report
 
-    train_mod.train(procedural_dataset, tmp_path / "run", tiny(), progress=False, eval_every=1)
-    result = evaluate_run(tmp_path / "run", procedural_dataset)
+    result = scored_run[1]
     assert [c["scale"] for c in result["duration"]] == SCALES
     assert set(result["test"]) == {"wave", "point", "both"} and result["seen"]["both"]["clips"] == 10
     write_report([result], tmp_path / "report", procedural_dataset)
@@ -252,24 +261,23 @@ def test_report_writes_tables_figures_and_duration_curve(procedural_dataset, tmp
     assert "| rlanimate (both, run) |" in text and "| rlanimate (both, other) |" in text
 
 
-def test_report_scores_exported_runs_with_the_typescript_eval(procedural_dataset, tmp_path):
+def test_report_scores_exported_runs_with_the_typescript_eval(procedural_dataset, scored_run, tmp_path):
     from rlanimate.real_clips import evaluate_real, real_tables
-    from rlanimate.report import evaluate_run, write_report
+    from rlanimate.report import write_report
 
-    train_mod.train(procedural_dataset, tmp_path / "run", tiny(epochs=1), progress=False, eval_every=0)
-    real = evaluate_real([tmp_path / "run"], procedural_dataset)
+    run, result = scored_run
+    real = evaluate_real([run], procedural_dataset)
     for split in ("test", "seen"):
         block = real[split]
-        agent = block["agents"][str(tmp_path / "run")]
+        agent = block["agents"][str(run)]
         assert agent["split"] == split and "agent" in agent["portrayals"]
         assert {"nearest training clip", "first frame held", "best training clip"} <= set(
             block["baselines"]["portrayals"]
         )
         assert np.isfinite(agent["means"]["agent"]["both"]["score"])
-    lines = real_tables(real, {str(tmp_path / "run"): "tiny"})
+    lines = real_tables(real, {str(run): "tiny"})
     assert any(line.startswith("| tiny: agent | point |") for line in lines)
     assert any(line.startswith("| first frame held | wave |") for line in lines)
-    result = evaluate_run(tmp_path / "run", procedural_dataset)
     write_report([result], tmp_path / "out", procedural_dataset, real, tmp_path / "results.md")
     text = (tmp_path / "results.md").read_text()
     assert "Real clips, test split" in text and "(out/figure4.png)" in text

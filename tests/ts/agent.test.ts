@@ -6,7 +6,7 @@ import { describe, expect, it } from 'vitest';
 import type { AgentPool } from '../../src/agent/index.ts';
 import { canonicalRig as rig, encodePose, fkRig, gestureCues } from '../../src/rig/index.ts';
 import { angleBetween } from '../../src/rig/quat.ts';
-import { loadFixture } from './helpers.ts';
+import { loadFixture } from '../support/helpers.ts';
 import { idleStance, worstParityDiff, type Parity } from './tinyAgent.ts';
 import { clamp01, load, loadEdited, maxDiff } from './tinyPool.ts';
 

@@ -9,7 +9,7 @@ import { describe, expect, it } from 'vitest';
 import { AgentPool, loadModels, portrayBatch, type ModelReader } from '../../src/agent/index.ts';
 import { directoryReader } from '../../src/agent/nodeReader.ts';
 import { canonicalRig as rig } from '../../src/rig/index.ts';
-import { loadFixture } from './helpers.ts';
+import { loadFixture } from '../support/helpers.ts';
 import { loadTiny, singleStateDir, tinyDir, worstParityDiff, type Parity } from './tinyAgent.ts';
 import { load, loadEdited, maxDiff } from './tinyPool.ts';
 

@@ -15,7 +15,7 @@ import {
 } from '../../src/agent/turning.ts';
 import { fingerErrorDeg } from '../../src/metrics/index.ts';
 import { canonicalRig as rig, fkRig, type Gesture } from '../../src/rig/index.ts';
-import { repoRoot } from './helpers.ts';
+import { repoRoot } from '../support/helpers.ts';
 import { load } from './tinyPool.ts';
 
 type PointGesture = Extract<Gesture, { type: 'point' }>;

@@ -10,7 +10,7 @@ import { wavePose, drawWavingStyle } from '../../src/data/procedural/waving.ts';
 import { SeededRandom } from '../../src/data/random.ts';
 import { canonicalRig as rig, fkRig } from '../../src/rig/index.ts';
 import { MixamoBinding, canonicalBoneName, createMannequin } from '../../src/three/index.ts';
-import { repoRoot } from './helpers.ts';
+import { repoRoot } from '../support/helpers.ts';
 import { loadTiny } from './tinyAgent.ts';
 
 const shared = join(repoRoot, '..', 'shared', 'mixamo', 'characters');

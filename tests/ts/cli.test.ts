@@ -1,10 +1,10 @@
 /** The rlanimate CLI: bad input exits with 2 and one line naming the problem. */
-import { spawnSync } from 'node:child_process';
 import { copyFileSync, mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { loadFixture, repoRoot } from './helpers.ts';
+import { binary, cli } from '../support/cliRun.ts';
+import { loadFixture, repoRoot } from '../support/helpers.ts';
 
 const dir = mkdtempSync(join(tmpdir(), 'rlanimate-cli-'));
 const file = (name: string, content: unknown) => {
@@ -24,8 +24,6 @@ function otherRig(): string {
   );
   return out;
 }
-const cli = (...args: string[]) =>
-  spawnSync('node', [join(repoRoot, 'bin/rlanimate.mjs'), ...args], { encoding: 'utf8' });
 
 const seq = (frames: number, v = 0.5) =>
   Array.from({ length: frames }, (_, t) =>
@@ -33,8 +31,14 @@ const seq = (frames: number, v = 0.5) =>
   );
 
 describe('rlanimate metrics', () => {
-  it('prints one JSON object', () => {
-    const r = cli('metrics', '--gen', file('g.json', seq(20)), '--ref', file('r.json', seq(20)));
+  it('prints one JSON object', async () => {
+    const r = await cli(
+      'metrics',
+      '--gen',
+      file('g.json', seq(20)),
+      '--ref',
+      file('r.json', seq(20)),
+    );
     expect(r.status).toBe(0);
     const out = JSON.parse(r.stdout);
     expect(Object.keys(out).sort()).toEqual([
@@ -62,10 +66,10 @@ describe('rlanimate metrics', () => {
   });
   const fx = loadFixture('metrics.json');
   const finger = (fx.finger as any[]).find((c) => c.hold !== undefined);
-  it("adds both sequences' wave swings with --arm", () => {
+  it("adds both sequences' wave swings with --arm", async () => {
     const wave = (fx.swings as any[]).find((c) => c.name === 'three swings of 40 degrees');
     const still = wave.positions.map(() => wave.positions[0]); // the arm hanging throughout
-    const r = cli(
+    const r = await cli(
       'metrics',
       '--gen',
       file('wave.json', wave.positions),
@@ -80,11 +84,22 @@ describe('rlanimate metrics', () => {
     expect(gen.amplitudeDeg).toBeCloseTo(40, 9);
     expect(ref).toEqual({ reversals: 0, amplitudeDeg: 0, raisedFrames: 0 });
   });
-  it('adds the finger error with --target and --tips', () => {
+  it('adds the finger error with --target and --tips', async () => {
     const x = file('point.json', finger.positions);
     const target = `--target=${finger.target.join(',')}`;
     const tips = file('tips.json', finger.tips);
-    const r = cli('metrics', '--gen', x, '--ref', x, '--arm', 'right', target, '--tips', tips);
+    const r = await cli(
+      'metrics',
+      '--gen',
+      x,
+      '--ref',
+      x,
+      '--arm',
+      'right',
+      target,
+      '--tips',
+      tips,
+    );
     expect(r.status).toBe(0);
     const out = JSON.parse(r.stdout);
     expect(out.fingerErrorDeg).toBeCloseTo(finger.known, 9); // 5 degrees off the finger
@@ -106,9 +121,9 @@ describe('rlanimate metrics', () => {
       () => ['--target=1,0,1', '--tips', file('short-tips.json', finger.tips.slice(0, 3))],
       /positions have 48 frames but tips has 3/,
     ],
-  ])('%s: exit 2 and one line', (_name, args, message) => {
+  ])('%s: exit 2 and one line', async (_name, args, message) => {
     const x = file('point.json', finger.positions);
-    const r = cli('metrics', '--gen', x, '--ref', x, '--arm', 'right', ...args());
+    const r = await cli('metrics', '--gen', x, '--ref', x, '--arm', 'right', ...args());
     expect(r.status).toBe(2);
     expect(r.stdout).toBe('');
     expect(r.stderr.trim().split('\n')).toHaveLength(1);
@@ -129,32 +144,32 @@ describe('rlanimate metrics', () => {
     ['empty sequence', () => file('zero.json', []), /at least 1 frames, got 0/],
     ['different lengths', () => file('short.json', seq(15)), /15 frames but ref has 20/],
     ['unreadable file', () => join(dir, 'missing.json'), /cannot read .*ENOENT/],
-  ])('%s: exit 2 and one line', (_name, gen, message) => {
-    const r = cli('metrics', '--gen', gen(), '--ref', file('r.json', seq(20)));
+  ])('%s: exit 2 and one line', async (_name, gen, message) => {
+    const r = await cli('metrics', '--gen', gen(), '--ref', file('r.json', seq(20)));
     expect(r.status).toBe(2);
     expect(r.stdout).toBe('');
     expect(r.stderr.trim().split('\n')).toHaveLength(1);
     expect(r.stderr).toMatch(message);
   });
-  it('a bad --target or --arm is named', () => {
+  it('a bad --target or --arm is named', async () => {
     const tips = seq(20).map((frame) => [frame[4], frame[9]].map(([x, y, z]) => [x, y - 0.09, z]));
     const base = [
       ...['metrics', '--gen', file('g.json', seq(20)), '--ref', file('r.json', seq(20))],
       ...['--tips', file('tips20.json', tips)],
     ];
-    expect(cli(...base, '--target=1,2', '--arm', 'left').stderr).toMatch(
+    expect((await cli(...base, '--target=1,2', '--arm', 'left')).stderr).toMatch(
       /--target: expected three numbers/,
     );
-    expect(cli(...base, '--target=1,2,3', '--arm', 'middle').stderr).toMatch(
+    expect((await cli(...base, '--target=1,2,3', '--arm', 'middle')).stderr).toMatch(
       /--arm must be left or right/,
     );
-    expect(cli(...base, '--target=1,2,3').stderr).toMatch(/--target needs --arm/);
+    expect((await cli(...base, '--target=1,2,3')).stderr).toMatch(/--target needs --arm/);
   });
 });
 
 describe('rlanimate fk', () => {
-  it('prints the 42-number description', () => {
-    const r = cli('fk', '--pose', file('pose.json', Array(45).fill(0.5)));
+  it('prints the 42-number description', async () => {
+    const r = await cli('fk', '--pose', file('pose.json', Array(45).fill(0.5)));
     expect(r.status).toBe(0);
     const d = JSON.parse(r.stdout) as number[];
     expect(d).toHaveLength(42);
@@ -165,34 +180,45 @@ describe('rlanimate fk', () => {
     ['short', Array(44).fill(0.5), /45 numbers, got 44/],
     ['outside [0, 1]', [...Array(44).fill(0.5), 1.5], /element 44 is 1.5, outside/],
     ['not numbers', [...Array(44).fill(0.5), 'a'], /element 44 is NaN, Infinity or not a number/],
-  ])('%s: exit 2', (_n, pose, message) => {
-    const r = cli('fk', '--pose', file('p.json', pose));
+  ])('%s: exit 2', async (_n, pose, message) => {
+    const r = await cli('fk', '--pose', file('p.json', pose));
     expect(r.status).toBe(2);
     expect(r.stderr).toMatch(message);
   });
-  it('an unknown command or option exits 2', () => {
-    expect(cli('fly').status).toBe(2);
-    expect(cli('fk', '--bogus').status).toBe(2);
+  it('the binary exits 2 on an unknown command or option, and 0 with its usage on --help', () => {
+    expect(binary('fly').status).toBe(2);
+    expect(binary('fk', '--bogus').status).toBe(2);
+    const help = binary('--help');
+    expect(help.status).toBe(0);
+    expect(help.stdout).toMatch(/^usage:\n {2}rlanimate metrics /);
   });
 });
 
 describe('rlanimate dataset, eval and bench', () => {
   const data = join(dir, 'ds');
   const tiny = join(repoRoot, 'tests/fixtures/agent-tiny');
-  it('dataset writes the protocol and refuses to overwrite without --force', () => {
-    const r = cli('dataset', '--source', 'procedural', '--out', data, '--seed', '3');
+  it('dataset writes the protocol and refuses to overwrite without --force', async () => {
+    const r = await cli('dataset', '--source', 'procedural', '--out', data, '--seed', '3');
     expect(r.status).toBe(0);
     expect(JSON.parse(r.stdout).counts['test.point.left']).toBe(3);
-    const again = cli('dataset', '--source', 'procedural', '--out', data);
+    const again = await cli('dataset', '--source', 'procedural', '--out', data);
     expect(again.status).toBe(2);
     expect(again.stderr).toMatch(/already exists; pass --force/);
-    expect(cli('dataset', '--source', 'elsewhere', '--out', data).stderr).toMatch(
+    expect((await cli('dataset', '--source', 'elsewhere', '--out', data)).stderr).toMatch(
       /--source elsewhere: no such folder \(or use 'procedural'\)/,
     );
-    // It also draws two contact sheets through Python: seconds alone, far more on a busy machine.
+    // And the contact sheets of both splits, drawn through Python: PNGs of a dozen clips each.
+    const sheets = JSON.parse(r.stdout).contactSheet;
+    expect(sheets).toEqual([join(data, 'contact-sheet.png'), join(data, 'contact-sheet-test.png')]);
+    for (const sheet of sheets) {
+      const png = readFileSync(sheet);
+      expect(png.subarray(1, 4).toString('latin1'), sheet).toBe('PNG');
+      // Width and height from the IHDR chunk: four views across, a row per clip.
+      expect([png.readUInt32BE(16), png.readUInt32BE(20) > 1000], sheet).toEqual([720, true]);
+    }
   }, 180_000);
-  it('eval --baselines --json portrays every clip of the split, with means per portrayal and behaviour', () => {
-    const r = cli('eval', '--models', tiny, '--clips', data, '--baselines', '--json');
+  it('eval --baselines --json portrays every clip of the split, with means per portrayal and behaviour', async () => {
+    const r = await cli('eval', '--models', tiny, '--clips', data, '--baselines', '--json');
     expect(r.status, r.stderr).toBe(0);
     const out = JSON.parse(r.stdout);
     expect(out.split).toBe('test');
@@ -233,8 +259,8 @@ describe('rlanimate dataset, eval and bench', () => {
     expect(point.swingReversalsMin).toBeUndefined();
     expect(out.means['first frame held'].wave.swingReversalsMin).toBe(0); // a held frame never swings
   }, 120_000);
-  it('eval prints a table per behaviour, then a block per clip', () => {
-    const r = cli('eval', '--models', tiny, '--clips', data, '--split', 'seen');
+  it('eval prints a table per behaviour, then a block per clip', async () => {
+    const r = await cli('eval', '--models', tiny, '--clips', data, '--split', 'seen');
     expect(r.status, r.stderr).toBe(0);
     const lines = r.stdout.trim().split('\n');
     expect(lines.filter((l) => ['wave', 'point', 'both'].includes(l))).toEqual([
@@ -282,20 +308,20 @@ describe('rlanimate dataset, eval and bench', () => {
       () => ['--clips', data, '--models', otherRig()],
       /agent\.json: trained for rig 000000000000/,
     ],
-  ])('eval with %s exits 2 and names it', (_name, args, message) => {
-    const r = cli('eval', '--models', tiny, ...args());
+  ])('eval with %s exits 2 and names it', async (_name, args, message) => {
+    const r = await cli('eval', '--models', tiny, ...args());
     expect(r.status).toBe(2);
     expect(r.stdout).toBe('');
     expect(r.stderr.trim().split('\n')).toHaveLength(1);
     expect(r.stderr).toMatch(message);
   });
-  it('eval with a model folder that is not one exits 2', () => {
-    const r = cli('eval', '--models', dir, '--clips', data);
+  it('eval with a model folder that is not one exits 2', async () => {
+    const r = await cli('eval', '--models', dir, '--clips', data);
     expect(r.status).toBe(2);
     expect(r.stderr).toMatch(/agent.json/);
   });
-  it('bench prints medians and p99s for 1, 8 and 64 agents, the binding, the mixer baseline and a crowd', () => {
-    const r = cli('bench', '--models', tiny, '--runs', '10', '--json');
+  it('bench prints medians and p99s for 1, 8 and 64 agents, the binding, the mixer baseline and a crowd', async () => {
+    const r = await cli('bench', '--models', tiny, '--runs', '10', '--json');
     expect(r.status).toBe(0);
     const out = JSON.parse(r.stdout);
     expect(Object.keys(out.agentStep)).toEqual(['1', '8', '64']);

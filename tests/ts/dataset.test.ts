@@ -1,4 +1,3 @@
-import { spawnSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { existsSync, mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -21,7 +20,7 @@ import {
 import { apexFrame, fingerErrorDeg, toSequence, toTipSequence } from '../../src/metrics/index.ts';
 import { mirrorMap, mirrorPose } from '../../src/rig/pose.ts';
 import { fkRig } from '../../src/rig/fk.ts';
-import { repoRoot } from './helpers.ts';
+import { cli } from '../support/cliRun.ts';
 
 const data = proceduralDataset(rig, 7);
 const positions = (poses: Float64Array[]) =>
@@ -128,19 +127,14 @@ describe('procedural dataset', () => {
     }
   });
 
-  it('--keep-flagged is refused for procedural clips, which have no flags', () => {
-    const r = spawnSync(
-      'node',
-      [
-        join(repoRoot, 'bin/rlanimate.mjs'),
-        'dataset',
-        '--source',
-        'procedural',
-        '--out',
-        join(tmpdir(), 'x'),
-        '--keep-flagged',
-      ],
-      { encoding: 'utf8' },
+  it('--keep-flagged is refused for procedural clips, which have no flags', async () => {
+    const r = await cli(
+      'dataset',
+      '--source',
+      'procedural',
+      '--out',
+      join(tmpdir(), 'x'),
+      '--keep-flagged',
     );
     expect(r.status).toBe(2);
     expect(r.stderr).toMatch(/--keep-flagged applies to imported clips/);

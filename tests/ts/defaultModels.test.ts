@@ -3,7 +3,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { defaultModels } from '../../src/agent/defaultModels.ts';
-import { repoRoot } from './helpers.ts';
+import { repoRoot } from '../support/helpers.ts';
 
 describe('defaultModels', () => {
   it('reads agent.json and step.onnx of public/models', async () => {

@@ -8,7 +8,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import ts from 'typescript';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { repoRoot } from './helpers.ts';
+import { repoRoot } from '../support/helpers.ts';
 
 const DOC = 'docs/embedding.md';
 const ENTRIES = { rlanimate: 'src/index.ts', 'rlanimate/node': 'src/node.ts' };

@@ -4,9 +4,6 @@
  * only: its numbers mean nothing); and the whole command on the dataset built from
  * ../shared/mixamo.
  */
-import { spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync } from 'node:fs';
-import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { directoryReader } from '../../src/agent/nodeReader.ts';
@@ -19,7 +16,9 @@ import { motionOfPoses } from '../../src/eval/motion.ts';
 import { median, meansOf } from '../../src/eval/summary.ts';
 import { canonicalRig as rig } from '../../src/rig/index.ts';
 import { ahead, named } from './evalClips.ts';
-import { repoRoot } from './helpers.ts';
+import { cli } from '../support/cliRun.ts';
+import { repoRoot } from '../support/helpers.ts';
+import { mixamo, mixamoDataset, realData } from '../support/mixamoData.ts';
 
 /** An agent that holds the clip's first frame, whatever the style; the fit returns a fixed vector. */
 function holdingAgent(takesStyle = true): AgentPortrayer & { asked: number[][] } {
@@ -213,51 +212,41 @@ describe('the agent on the tiny fixture agent', () => {
   }, 60_000);
 });
 
-const mixamo = join(repoRoot, '..', 'shared', 'mixamo');
-const requireShared = process.env.RLANIMATE_REQUIRE_SHARED === '1';
-const haveShared = existsSync(mixamo);
-if (!haveShared && !requireShared) console.warn(`skipping eval on real clips: ${mixamo} not found`);
+if (!realData) console.warn(`skipping eval on real clips: ${mixamo} not found`);
 
-describe.skipIf(!haveShared && !requireShared)(
-  'eval on the Mixamo dataset (../shared/mixamo)',
-  () => {
-    const cli = (...args: string[]) =>
-      spawnSync('node', [join(repoRoot, 'bin/rlanimate.mjs'), ...args], { encoding: 'utf8' });
-    it('--baselines --json gives every portrayal for every test clip, in finite numbers', () => {
-      const data = join(mkdtempSync(join(tmpdir(), 'rlanimate-eval-')), 'mixamo');
-      const built = cli('dataset', '--source', mixamo, '--out', data, '--no-contact-sheet');
-      expect(built.status, built.stderr).toBe(0);
-      const tiny = join(repoRoot, 'tests/fixtures/agent-tiny');
-      const r = cli('eval', '--models', tiny, '--clips', data, '--baselines', '--json');
-      expect(r.status, r.stderr).toBe(0);
-      const out = JSON.parse(r.stdout);
-      expect(out.split).toBe('test');
-      expect(out.portrayals).toEqual([...PORTRAYALS]);
-      expect(out.perClip).toHaveLength(10);
-      const numbers = (x: unknown): number[] =>
-        typeof x === 'number'
-          ? [x]
-          : x && typeof x === 'object'
-            ? Object.values(x).flatMap(numbers)
-            : [];
-      for (const clip of out.perClip) {
-        // No clip of the test split is of a training style: every portrayal, the fitted one too.
-        expect(Object.keys(clip.results), clip.name).toEqual([...PORTRAYALS]);
-        for (const r of Object.values(clip.results))
-          expect(numbers(r).every(Number.isFinite), clip.name).toBe(true);
-        // A wave's reference swings are the clip's, beside every portrayal alike.
-        const references = Object.values(clip.results).map((r: any) =>
-          JSON.stringify(r.swings?.reference),
-        );
-        expect(new Set(references).size).toBe(1);
-        expect(references[0] === undefined).toBe(clip.type === 'point');
-      }
-      for (const p of PORTRAYALS)
-        for (const b of ['wave', 'point', 'both'])
-          expect(numbers(out.means[p][b]).every(Number.isFinite), `${p} ${b}`).toBe(true);
-      expect(out.means['best training clip'].both.score).toBeGreaterThanOrEqual(
-        out.means['nearest training clip'].both.score,
+describe.skipIf(!realData)('eval on the Mixamo dataset (../shared/mixamo)', () => {
+  it('--baselines --json gives every portrayal for every test clip, in finite numbers', async () => {
+    const data = mixamoDataset();
+    const tiny = join(repoRoot, 'tests/fixtures/agent-tiny');
+    const r = await cli('eval', '--models', tiny, '--clips', data, '--baselines', '--json');
+    expect(r.status, r.stderr).toBe(0);
+    const out = JSON.parse(r.stdout);
+    expect(out.split).toBe('test');
+    expect(out.portrayals).toEqual([...PORTRAYALS]);
+    expect(out.perClip).toHaveLength(10);
+    const numbers = (x: unknown): number[] =>
+      typeof x === 'number'
+        ? [x]
+        : x && typeof x === 'object'
+          ? Object.values(x).flatMap(numbers)
+          : [];
+    for (const clip of out.perClip) {
+      // No clip of the test split is of a training style: every portrayal, the fitted one too.
+      expect(Object.keys(clip.results), clip.name).toEqual([...PORTRAYALS]);
+      for (const r of Object.values(clip.results))
+        expect(numbers(r).every(Number.isFinite), clip.name).toBe(true);
+      // A wave's reference swings are the clip's, beside every portrayal alike.
+      const references = Object.values(clip.results).map((r: any) =>
+        JSON.stringify(r.swings?.reference),
       );
-    }, 600_000);
-  },
-);
+      expect(new Set(references).size).toBe(1);
+      expect(references[0] === undefined).toBe(clip.type === 'point');
+    }
+    for (const p of PORTRAYALS)
+      for (const b of ['wave', 'point', 'both'])
+        expect(numbers(out.means[p][b]).every(Number.isFinite), `${p} ${b}`).toBe(true);
+    expect(out.means['best training clip'].both.score).toBeGreaterThanOrEqual(
+      out.means['nearest training clip'].both.score,
+    );
+  }, 600_000);
+});

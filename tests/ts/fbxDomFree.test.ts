@@ -20,7 +20,7 @@ import { domFreeAsciiFbx, domFreeBinaryFbx } from '../../src/import/fbxDomFree.t
 import { importFile } from '../../src/import/importFile.ts';
 import { loadAnimatedFile } from '../../src/import/loadFile.ts';
 import { canonicalRig as rig } from '../../src/rig/index.ts';
-import { repoRoot } from './helpers.ts';
+import { repoRoot } from '../support/helpers.ts';
 
 const source = join(repoRoot, '..', 'shared', 'mixamo', 'point', 'pointing-b3654212.fbx');
 const requireShared = process.env.RLANIMATE_REQUIRE_SHARED === '1';

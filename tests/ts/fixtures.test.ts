@@ -47,7 +47,7 @@ import {
   type TorsoPenetration,
   type WaveSwings,
 } from '../../src/metrics/index.ts';
-import { expectClose, expectRelClose, loadFixture } from './helpers.ts';
+import { expectClose, expectRelClose, loadFixture } from '../support/helpers.ts';
 
 const flat = (x: unknown): number[] => (x as unknown[]).flat(3) as number[];
 

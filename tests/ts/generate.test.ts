@@ -1,5 +1,4 @@
 /** `rlanimate generate`: a gesture as a clip, as GLB (GLTFLoader reads it back) or as BVH (BVHLoader). */
-import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -13,22 +12,18 @@ import { loadModels } from '../../src/agent/sessions.ts';
 import { clipPoses } from '../../src/data/clip.ts';
 import { matchSkeleton, sampleAnimation } from '../../src/import/retarget.ts';
 import { canonicalRig as rig, fkRig } from '../../src/rig/index.ts';
-import { expectClose, repoRoot } from './helpers.ts';
+import { cli } from '../support/cliRun.ts';
+import { expectClose, repoRoot } from '../support/helpers.ts';
 
 const dir = mkdtempSync(join(tmpdir(), 'rlanimate-gen-'));
 const modelsDir = join(repoRoot, 'tests/fixtures/agent-tiny');
-const cli = (...args: string[]) =>
-  spawnSync(
-    'node',
-    [join(repoRoot, 'bin/rlanimate.mjs'), 'generate', '--models', modelsDir, ...args],
-    { encoding: 'utf8' },
-  );
+const generate = (...args: string[]) => cli('generate', '--models', modelsDir, ...args);
 
 describe('rlanimate generate', () => {
-  it('writes a clip and the same gesture as BVH; BVHLoader reads it back to the same joint positions', () => {
+  it('writes a clip and the same gesture as BVH; BVHLoader reads it back to the same joint positions', async () => {
     const args = ['--type', 'point', '--target=0.8,0.4,1.5', '--frames', '20'];
-    expect(cli(...args, '--out', join(dir, 'p.json')).status).toBe(0);
-    expect(cli(...args, '--out', join(dir, 'p.bvh')).status).toBe(0);
+    expect((await generate(...args, '--out', join(dir, 'p.json'))).status).toBe(0);
+    expect((await generate(...args, '--out', join(dir, 'p.bvh'))).status).toBe(0);
     const poses = clipPoses(rig, JSON.parse(readFileSync(join(dir, 'p.json'), 'utf8')));
     expect(poses).toHaveLength(20);
     const bvh = new BVHLoader().parse(readFileSync(join(dir, 'p.bvh'), 'utf8'));
@@ -55,8 +50,8 @@ describe('rlanimate generate', () => {
   });
   it('writes GLB that GLTFLoader reads back: the mannequin, its skin and the animation', async () => {
     const args = ['--type', 'wave', '--arm', 'right', '--exaggeration', '0.7', '--frames', '24'];
-    expect(cli(...args, '--out', join(dir, 'w.json')).status).toBe(0);
-    const r = cli(...args, '--out', join(dir, 'w.glb'));
+    expect((await generate(...args, '--out', join(dir, 'w.json'))).status).toBe(0);
+    const r = await generate(...args, '--out', join(dir, 'w.glb'));
     expect(r.status, r.stderr).toBe(0);
     const bytes = readFileSync(join(dir, 'w.glb'));
     const gltf = await new GLTFLoader().parseAsync(
@@ -88,17 +83,17 @@ describe('rlanimate generate', () => {
   });
   it('portrays from the rest pose in the named style, the type’s default without --style', async () => {
     const args = ['--type', 'point', '--target=0.8,0.4,1.5', '--frames', '12'];
-    const run = (...more: string[]) => {
+    const run = async (...more: string[]) => {
       const out = join(dir, `s${more.join('')}.json`);
-      const r = cli(...args, ...more, '--out', out);
+      const r = await generate(...args, ...more, '--out', out);
       expect(r.status, r.stderr).toBe(0);
       return {
         printed: JSON.parse(r.stdout),
         poses: clipPoses(rig, JSON.parse(readFileSync(out, 'utf8'))),
       };
     };
-    const byDefault = run();
-    const named = run('--style', 'tiny-point-b');
+    const byDefault = await run();
+    const named = await run('--style', 'tiny-point-b');
     expect(byDefault.printed.style).toBe('tiny-point-a');
     expect(named.printed.style).toBe('tiny-point-b');
     const models = await loadModels(directoryReader(modelsDir), rig);
@@ -147,8 +142,8 @@ describe('rlanimate generate', () => {
       ['--type', 'wave', '--out', join(dir, 'missing', 'w.glb')],
       /--out .*missing\/w\.glb: there is no folder .*missing$/,
     ],
-  ])('%j exits 2 with one line naming the problem', (args, message) => {
-    const r = cli(...(args as string[]));
+  ])('%j exits 2 with one line naming the problem', async (args, message) => {
+    const r = await generate(...(args as string[]));
     expect(r.status).toBe(2);
     expect(r.stderr.trim().split('\n')).toHaveLength(1);
     expect(r.stderr.trim()).toMatch(message);

@@ -19,7 +19,7 @@ import {
   createMannequin,
   poseClip,
 } from '../../src/three/index.ts';
-import { repoRoot } from './helpers.ts';
+import { repoRoot } from '../support/helpers.ts';
 import { idleStance, loadTiny } from './tinyAgent.ts';
 
 const xbotPath = join(repoRoot, '..', 'shared', 'mixamo', 'characters', 'xbot-002f8d26.glb');

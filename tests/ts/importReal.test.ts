@@ -3,8 +3,7 @@
  * targets, wave exaggeration, flags, near-copy groups, the dataset split, fuzzing, and the
  * `rlanimate import` and `rlanimate dataset --source` commands.
  */
-import { spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
@@ -28,19 +27,13 @@ import { blendPoses } from '../../src/rig/pose.ts';
 import { angleBetween } from '../../src/rig/quat.ts';
 import { fingerErrorDeg, toTipSequence } from '../../src/metrics/index.ts';
 import { canonicalRig as rig, type Rig } from '../../src/rig/index.ts';
-import { repoRoot } from './helpers.ts';
+import { cli } from '../support/cliRun.ts';
 import { expectWorldOrientationKept } from './foldedHips.ts';
+import { haveShared, mixamo, mixamoDataset, realData } from '../support/mixamoData.ts';
 
-const mixamo = join(repoRoot, '..', 'shared', 'mixamo');
-const requireShared = process.env.RLANIMATE_REQUIRE_SHARED === '1';
-const haveShared = existsSync(mixamo);
-if (!haveShared && !requireShared)
-  console.warn(`skipping real-clip importer tests: ${mixamo} not found`);
+if (!realData) console.warn(`skipping real-clip importer tests: ${mixamo} not found`);
 
-const cli = (...args: string[]) =>
-  spawnSync('node', [join(repoRoot, 'bin/rlanimate.mjs'), ...args], { encoding: 'utf8' });
-
-describe.skipIf(!haveShared && !requireShared)('real Mixamo clips (../shared/mixamo)', () => {
+describe.skipIf(!realData)('real Mixamo clips (../shared/mixamo)', () => {
   const files = ['point', 'wave'].flatMap((d) =>
     haveShared ? readdirSync(join(mixamo, d)).map((f) => join(mixamo, d, f)) : [],
   );
@@ -223,24 +216,23 @@ describe.skipIf(!haveShared && !requireShared)('real Mixamo clips (../shared/mix
     expect(motionDistance(from, copy).deg).toBeLessThan(NEAR_COPY_DEG / 2);
   }, 120_000);
 
-  it('importedDataset: no group of near-copies has members in both training and test', async () => {
+  it('importedDataset with the flagged clips kept: no group of near-copies has members in both training and test', async () => {
+    // The default build, which leaves them out, is the dataset test's below.
     const batch = await corpus();
-    for (const keepFlagged of [false, true]) {
-      const { data, report } = importedDataset(rig, batch, 1, { keepFlagged });
-      const groupOf = new Map<string, string>();
-      for (const g of batch.groups)
-        for (const c of g.members) groupOf.set(c.clip.provenance.source, g.styleGroup);
-      const groups = (clips: Clip[]) => new Set(clips.map((c) => groupOf.get(c.provenance.source)));
-      const train = groups(data.train);
-      for (const g of groups(data.test)) expect(train.has(g), g).toBe(false);
-      // Every clip names its group, and the names agree with the batch's grouping.
-      for (const c of [...data.train, ...data.test])
-        expect(c.provenance.styleGroup).toBe(groupOf.get(c.provenance.source));
-      const flagged = new Set(report.flagged.map((f) => f.file));
-      const used = [...data.train, ...data.test].filter((c) => flagged.has(c.provenance.source));
-      expect(used.length > 0).toBe(keepFlagged);
-      expect(report.flagged.every((f) => f.kept === keepFlagged)).toBe(true);
-    }
+    const { data, report } = importedDataset(rig, batch, 1, { keepFlagged: true });
+    const groupOf = new Map<string, string>();
+    for (const g of batch.groups)
+      for (const c of g.members) groupOf.set(c.clip.provenance.source, g.styleGroup);
+    const groups = (clips: Clip[]) => new Set(clips.map((c) => groupOf.get(c.provenance.source)));
+    const train = groups(data.train);
+    for (const g of groups(data.test)) expect(train.has(g), g).toBe(false);
+    // Every clip names its group, and the names agree with the batch's grouping.
+    for (const c of [...data.train, ...data.test])
+      expect(c.provenance.styleGroup).toBe(groupOf.get(c.provenance.source));
+    const flagged = new Set(report.flagged.map((f) => f.file));
+    const used = [...data.train, ...data.test].filter((c) => flagged.has(c.provenance.source));
+    expect(used.length).toBeGreaterThan(0);
+    expect(report.flagged.every((f) => f.kept)).toBe(true);
   }, 180_000);
 
   it('a 50-case fuzz sample of a real FBX: no crash, no case over 5 s, every failure clear', async () => {
@@ -250,7 +242,7 @@ describe.skipIf(!haveShared && !requireShared)('real Mixamo clips (../shared/mix
     expect(s.overTimeLimit).toEqual([]);
     expect(s.rejected).toBeGreaterThan(25);
   }, 120_000);
-  it('rlanimate import: exit 1 with each rejection named, only whole clips written', () => {
+  it('rlanimate import: exit 1 with each rejection named, only whole clips written', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'rlanimate-import-'));
     const good = join(mixamo, 'wave', 'waving-040b0e79.fbx');
     const bytes = readFileSync(good);
@@ -265,7 +257,7 @@ describe.skipIf(!haveShared && !requireShared)('real Mixamo clips (../shared/mix
     const text = join(dir, 'notes.fbx');
     writeFileSync(text, 'not a model at all');
     const out = join(dir, 'clips');
-    const r = cli(
+    const r = await cli(
       'import',
       good,
       truncated,
@@ -289,10 +281,9 @@ describe.skipIf(!haveShared && !requireShared)('real Mixamo clips (../shared/mix
     expect(report.rejected).toHaveLength(5);
   }, 60_000);
   it("rlanimate dataset --source DIR builds the paper's split with no motion on both sides of it", () => {
-    const out = join(mkdtempSync(join(tmpdir(), 'rlanimate-mixamo-')), 'mixamo');
-    const r = cli('dataset', '--source', mixamo, '--out', out, '--no-contact-sheet');
-    expect(r.status, r.stderr).toBe(0);
-    const summary = JSON.parse(r.stdout);
+    // The suite's one build of that command (mixamoData.ts), and the summary it wrote beside it.
+    const out = mixamoDataset();
+    const summary = JSON.parse(readFileSync(join(out, 'summary.json'), 'utf8'));
     expect(summary.counts).toEqual({
       'train.point.left': 25,
       'train.point.right': 25,
@@ -321,6 +312,9 @@ describe.skipIf(!haveShared && !requireShared)('real Mixamo clips (../shared/mix
       .flatMap((g: { files: string[] }) => g.files);
     expect(held.length).toBeGreaterThan(0);
     for (const f of [...sources(index.test), ...held]) expect(train.has(f), f).toBe(false);
+    const groups = (rels: string[]) => new Set(rels.map((rel) => clip(rel).provenance.styleGroup));
+    const trainGroups = groups(index.train);
+    for (const g of groups(index.test)) expect(trainGroups.has(g), g).toBe(false);
     // Flagged files are reported with their reasons and left out.
     const flagged = summary.import.flagged.map((f: { file: string }) => f.file);
     expect(flagged.length).toBeGreaterThan(10);

@@ -16,7 +16,7 @@ import { SIDE, INDEX, SHOULDER } from '../../src/metrics/joints.ts';
 import { FRAME_SIZE, apexFrame, fingerErrorDeg } from '../../src/metrics/index.ts';
 import { canonicalRig as rig, type Arm, type Gesture } from '../../src/rig/index.ts';
 import { shoulderRestPosition } from '../../src/rig/objective.ts';
-import { repoRoot } from './helpers.ts';
+import { repoRoot } from '../support/helpers.ts';
 
 const AZIMUTHS = [-40, 0, 40];
 const ELEVATIONS = [-20, 10, 40];

@@ -19,8 +19,8 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { preview } from 'vite';
-import { chromiumMissing, closePreview, launchChromium } from '../browser/chromium.ts';
-import { repoRoot } from './helpers.ts';
+import { chromiumMissing, closePreview, launchChromium } from '../support/chromium.ts';
+import { repoRoot } from '../support/helpers.ts';
 
 const lib = join(repoRoot, 'dist/lib');
 const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';

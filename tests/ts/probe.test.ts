@@ -2,20 +2,18 @@
  * `rlanimate probe`: its targets (within the ranges, off the body, seeded), and the command on
  * the tiny fixture agent (structure and determinism only: its numbers mean nothing).
  */
-import { spawnSync } from 'node:child_process';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { probeTargets, PROBE_RANGES } from '../../src/eval/probe.ts';
 import { shoulderRestPosition } from '../../src/rig/objective.ts';
 import { canonicalRig as rig } from '../../src/rig/index.ts';
-import { repoRoot } from './helpers.ts';
+import { cli } from '../support/cliRun.ts';
+import { repoRoot } from '../support/helpers.ts';
 
-const cli = (...args: string[]) =>
-  spawnSync('node', [join(repoRoot, 'bin/rlanimate.mjs'), ...args], { encoding: 'utf8' });
 const tiny = join(repoRoot, 'tests/fixtures/agent-tiny');
 
 describe('probe targets', () => {
-  it('lie within the ranges from their shoulder, alternate arms, avoid the torso and repeat by seed', () => {
+  it('lie within the ranges from their shoulder, alternate arms, avoid the torso and repeat by seed', async () => {
     const targets = probeTargets(rig, 300, 3);
     expect(targets.map((t) => t.arm).slice(0, 4)).toEqual(['left', 'right', 'left', 'right']);
     for (const { arm, target, distance } of targets) {
@@ -39,8 +37,8 @@ describe('probe targets', () => {
 });
 
 describe('rlanimate probe', () => {
-  it('reports every point style, every wave style, arm and exaggeration, and both lengths, the same twice', () => {
-    const a = cli('probe', '--models', tiny, '--targets', '12', '--json');
+  it('reports every point style, every wave style, arm and exaggeration, and both lengths, the same twice', async () => {
+    const a = await cli('probe', '--models', tiny, '--targets', '12', '--json');
     expect(a.status, a.stderr).toBe(0);
     const r = JSON.parse(a.stdout);
     expect(r.pointing.map((p: { style: string }) => p.style)).toEqual([
@@ -58,17 +56,17 @@ describe('rlanimate probe', () => {
     expect(r.durations.map((d: { scale: number }) => d.scale)).toEqual([
       0.4, 0.4, 0.4, 1.5, 1.5, 1.5,
     ]);
-    const b = cli('probe', '--models', tiny, '--targets', '12', '--json');
+    const b = await cli('probe', '--models', tiny, '--targets', '12', '--json');
     expect(b.stdout).toBe(a.stdout);
   });
 
-  it('refuses bad input with one line and exit code 2', () => {
+  it('refuses bad input with one line and exit code 2', async () => {
     for (const [args, message] of [
       [['probe'], 'usage: rlanimate probe'],
       [['probe', '--models', tiny, '--targets', '0'], '--targets must be a positive integer'],
       [['probe', '--models', '/nonexistent/models'], '--models /nonexistent/models'],
     ] as const) {
-      const r = cli(...args);
+      const r = await cli(...args);
       expect(r.status).toBe(2);
       expect(r.stderr).toContain(message);
       expect(r.stderr.trim().split('\n')).toHaveLength(1);

@@ -2,7 +2,7 @@ import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { canonicalRig as rig, checkRanges, rigHashInput } from '../../src/rig/index.ts';
-import { repoRoot } from './helpers.ts';
+import { repoRoot } from '../support/helpers.ts';
 
 describe('canonical rig', () => {
   it("carries the sha256 that rig.py computes over the file's text", () => {

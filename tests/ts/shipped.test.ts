@@ -17,8 +17,8 @@ import { probe } from '../../src/eval/probe.ts';
 import { summarize } from '../../src/eval/summary.ts';
 import { fingerErrorDeg } from '../../src/metrics/index.ts';
 import { canonicalRig as rig, type Gesture } from '../../src/rig/index.ts';
-import { repoRoot } from './helpers.ts';
-import { mixamoDataset, realData } from './mixamoData.ts';
+import { repoRoot } from '../support/helpers.ts';
+import { mixamoDataset, realData } from '../support/mixamoData.ts';
 import { worstParityDiff } from './tinyAgent.ts';
 
 const models = join(repoRoot, 'public/models');

@@ -9,7 +9,7 @@ import { directoryReader } from '../../src/agent/nodeReader.ts';
 import type { ModelReader } from '../../src/agent/sessions.ts';
 import { canonicalRig as rig } from '../../src/rig/index.ts';
 import { setDelta } from '../../src/rig/pose.ts';
-import { repoRoot } from './helpers.ts';
+import { repoRoot } from '../support/helpers.ts';
 
 export const tinyDir = join(repoRoot, 'tests/fixtures/agent-tiny');
 export const singleStateDir = join(repoRoot, 'tests/fixtures/agent-tiny-single-state');

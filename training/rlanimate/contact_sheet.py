@@ -1,7 +1,7 @@
 """A contact sheet of key poses: stick figures (front and side views) at the start, apex and
 end of each of a dataset's clips.
 
-Run: python -m rlanimate.contact_sheet data/NAME [--out FILE.png] [--limit N]
+Run: python -m rlanimate.contact_sheet data/NAME [--split train|test ...] [--out FILE.png] [--limit N]
 """
 
 from __future__ import annotations
@@ -14,9 +14,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import torch  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
 
 from . import metrics  # noqa: E402
-from .clips import Clip, load_dataset  # noqa: E402
+from .clips import Clip, Dataset, load_dataset  # noqa: E402
 from .description import description, joint_positions  # noqa: E402
 from .fk import fk  # noqa: E402
 from .rig import Rig, load_rig  # noqa: E402
@@ -50,18 +51,18 @@ def apex(clip: Clip, rig: Rig, positions: torch.Tensor) -> int:
 
 def draw(ax, rig: Rig, pos: torch.Tensor, view: str, target=None) -> None:
     axis = 0 if view == "front" else 2
+    segments, colours = [], []
     for j, p in enumerate(rig.parents):
         if p < 0 or not any(k in rig.joints[j] for k in DRAWN):
             continue
-        colour = "tab:blue" if "Left" in rig.joints[j] else "tab:red" if "Right" in rig.joints[j] else "0.3"
+        colours.append(
+            "tab:blue" if "Left" in rig.joints[j] else "tab:red" if "Right" in rig.joints[j] else "0.3"
+        )
         # Front: the viewer faces the character (it looks along +Z), so its left (+X) is on the
         # viewer's right. Side: seen from its right, forward (+Z) to the right.
-        ax.plot(
-            [pos[p, axis], pos[j, axis]],
-            [pos[p, 1], pos[j, 1]],
-            color=colour,
-            lw=1.2,
-        )
+        segments.append([(float(pos[p, axis]), float(pos[p, 1])), (float(pos[j, axis]), float(pos[j, 1]))])
+    # One collection per view: a line per bone would cost matplotlib seconds per sheet.
+    ax.add_collection(LineCollection(segments, colors=colours, linewidths=1.2))
     if target is not None:
         t = torch.tensor(target)
         ax.plot([float(t[axis])], [float(t[1])], marker="*", color="tab:green", ms=8)
@@ -71,9 +72,11 @@ def draw(ax, rig: Rig, pos: torch.Tensor, view: str, target=None) -> None:
     ax.axis("off")
 
 
-def contact_sheet(root: Path, out: Path, limit: int = 12, split: str = "train") -> Path:
+def contact_sheet(
+    root: Path, out: Path, limit: int = 12, split: str = "train", data: Dataset | None = None
+) -> Path:
     rig = load_rig()
-    data = load_dataset(root, rig)
+    data = data or load_dataset(root, rig)
     if split == "test":
         clips = data.test[:limit]
     elif len(data.train) > 50:
@@ -120,12 +123,16 @@ def contact_sheet(root: Path, out: Path, limit: int = 12, split: str = "train") 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("dataset", type=Path)
-    parser.add_argument("--out", type=Path)
+    parser.add_argument("--out", type=Path, help="the file to write (one split only)")
     parser.add_argument("--limit", type=int, default=12)
-    parser.add_argument("--split", choices=("train", "test"), default="train")
+    parser.add_argument("--split", choices=("train", "test"), nargs="+", default=["train"])
     args = parser.parse_args()
-    name = "contact-sheet.png" if args.split == "train" else f"contact-sheet-{args.split}.png"
-    print(contact_sheet(args.dataset, args.out or args.dataset / name, args.limit, args.split))
+    if args.out and len(args.split) > 1:
+        parser.error("--out names one file: give one --split with it")
+    data = load_dataset(args.dataset, load_rig())
+    for split in args.split:
+        name = "contact-sheet.png" if split == "train" else f"contact-sheet-{split}.png"
+        print(contact_sheet(args.dataset, args.out or args.dataset / name, args.limit, split, data))
 
 
 if __name__ == "__main__":

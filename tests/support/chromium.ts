@@ -7,7 +7,7 @@ import { join } from 'node:path';
 import { chromium, type Browser } from 'playwright-core';
 import { preview, type PreviewServer } from 'vite';
 import { CHROMIUM, CHROMIUM_ARGS } from '../../src/bench/browserPage.ts';
-import { repoRoot } from '../ts/helpers.ts';
+import { repoRoot } from './helpers.ts';
 
 export { CHROMIUM };
 
