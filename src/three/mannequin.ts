@@ -111,7 +111,7 @@ export function createMannequin(
     new Matrix4().makeTranslation(world[head].x, world[head].y + 0.09, world[head].z + 0.01),
   );
   add(skull, head);
-  // Indexed, each part keeping its own smooth normals: a third of the vertices a triangle soup
+  // Indexed, each part keeping its own smooth normals: a fifth of the vertices a triangle soup
   // would have, which is what a software renderer's cost follows.
   const geometry = mergeGeometries(parts);
   const material = new MeshStandardMaterial({
