@@ -8,11 +8,11 @@ mkdir -p test-results
 status=0
 times=()
 step() {
-  local name=$1 start=$SECONDS
+  local name=$1 start=$SECONDS failed=''
   printf '\n== %s\n' "$name"
   shift
-  "$@" || status=1
-  times+=("$(printf '%5d s  %s' $((SECONDS - start)) "$name")")
+  "$@" || { status=1 && failed='  FAILED'; }
+  times+=("$(printf '%5d s  %s%s' $((SECONDS - start)) "$name" "$failed")")
 }
 
 # pytest runs on one thread (tests/python/conftest.py) beside everything else, which leaves it
@@ -39,9 +39,10 @@ step "library build" npm run --silent build:lib
 step "vitest" npx vitest run --reporter=default --reporter=junit --outputFile.junit=test-results/vitest.xml
 
 printf '\n== pytest\n'
-wait $pytest_pid || status=1
+failed=''
+wait $pytest_pid || { status=1 && failed='  FAILED'; }
 cat test-results/pytest.log
-times+=("$(printf '%5d s  %s' "$(cat test-results/pytest.seconds 2>/dev/null || echo 0)" "pytest (beside the rest)")")
+times+=("$(printf '%5d s  %s%s' "$(cat test-results/pytest.seconds 2>/dev/null || echo 0)" "pytest (beside the rest)" "$failed")")
 
 printf '\n== time\n'
 printf '%s\n' "${times[@]}"

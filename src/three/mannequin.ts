@@ -111,8 +111,8 @@ export function createMannequin(
     new Matrix4().makeTranslation(world[head].x, world[head].y + 0.09, world[head].z + 0.01),
   );
   add(skull, head);
-  // Indexed, each part keeping its own smooth normals: a fifth of the vertices a triangle soup
-  // would have, which is what a software renderer's cost follows.
+  // Indexed, each part keeping its own smooth normals: a fifth of the vertices of a triangle
+  // soup, and capsules shaded round rather than faceted.
   const geometry = mergeGeometries(parts);
   const material = new MeshStandardMaterial({
     color: options.color ?? 0x8a9bb0,

@@ -9,7 +9,13 @@ import type { Browser, Page } from 'playwright-core';
 import type { PreviewServer } from 'vite';
 import { repoRoot } from '../support/helpers.ts';
 import { haveShared, mixamo, requireShared } from '../support/mixamoData.ts';
-import { CHROMIUM, browserMissing, closePreview, launchChromium, previewDemo } from '../support/chromium.ts';
+import {
+  CHROMIUM,
+  browserMissing,
+  closePreview,
+  launchChromium,
+  previewDemo,
+} from '../support/chromium.ts';
 import { PROBED, installProbe, type ProbedFrame } from './demoProbe.ts';
 
 const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
