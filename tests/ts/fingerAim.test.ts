@@ -1,8 +1,8 @@
 /**
  * Finger aim (three/fingerAim.ts) on a character of other proportions than the canonical rig's: a
  * mannequin with a longer right forearm and index finger, so that bound to a pose whose canonical
- * finger is on a target its own misses. The finish puts its own finger on the target, leaves alone a wave
- * and a point still far from its target, and allocates nothing.
+ * finger is on a target its own misses. The finish puts its own finger on the target, turns by
+ * the agent's share of the pose, and leaves alone a wave and a point still far from its target.
  */
 import { Vector3 } from 'three';
 import { describe, expect, it } from 'vitest';
