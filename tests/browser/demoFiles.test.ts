@@ -8,6 +8,7 @@ import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { median } from '../../src/eval/summary.ts';
 import { repoRoot } from '../support/helpers.ts';
 import { mixamo } from '../support/mixamoData.ts';
 import {
@@ -30,11 +31,6 @@ const XBOT_TARGETS: P3[] = [
   [-0.5, 0.9, 2.5],
   [1.5, 1.7, 2.5],
 ];
-
-const median = (xs: number[]) => {
-  const s = [...xs].sort((a, b) => a - b);
-  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
-};
 
 if (skipDemo) console.warn(`skipping browser tests: ${skipReason}`);
 else if (noShared) console.warn(`skipping the demo's tests of Mixamo files: ${mixamo} not found`);

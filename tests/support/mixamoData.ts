@@ -4,11 +4,11 @@
  * system's temporary folder; built into a fresh folder and renamed, so parallel test files never
  * read a half-written one).
  */
-import { spawnSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { existsSync, mkdtempSync, readdirSync, readFileSync, renameSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { binary } from './cliRun.ts';
 import { repoRoot } from './helpers.ts';
 
 export const mixamo = join(repoRoot, '..', 'shared', 'mixamo');
@@ -34,19 +34,7 @@ export function mixamoDataset(): string {
   const out = join(tmpdir(), `rlanimate-test-mixamo-${codeHash()}`);
   if (existsSync(join(out, 'index.json'))) return out;
   const building = join(mkdtempSync(join(tmpdir(), 'rlanimate-building-')), 'data');
-  const r = spawnSync(
-    'node',
-    [
-      join(repoRoot, 'bin/rlanimate.mjs'),
-      'dataset',
-      '--source',
-      mixamo,
-      '--out',
-      building,
-      '--no-contact-sheet',
-    ],
-    { encoding: 'utf8' },
-  );
+  const r = binary('dataset', '--source', mixamo, '--out', building, '--no-contact-sheet');
   if (r.status !== 0) throw new Error(`building the Mixamo dataset failed: ${r.stderr}`);
   try {
     renameSync(building, out);

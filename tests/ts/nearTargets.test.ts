@@ -12,6 +12,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { loadModels, portrayBatch, type AgentModels } from '../../src/agent/index.ts';
 import { AIM_NONE_DEG } from '../../src/agent/aimCorrection.ts';
 import { directoryReader } from '../../src/agent/nodeReader.ts';
+import { median } from '../../src/eval/summary.ts';
 import { SIDE, INDEX, SHOULDER } from '../../src/metrics/joints.ts';
 import { FRAME_SIZE, apexFrame, fingerErrorDeg } from '../../src/metrics/index.ts';
 import { canonicalRig as rig, type Arm, type Gesture } from '../../src/rig/index.ts';
@@ -60,12 +61,6 @@ interface Hold {
   /** The index base's distance from the shoulder at the hold over the target's, learned pose. */
   reach: number;
 }
-
-const median = (xs: number[]) => {
-  const s = [...xs].sort((a, b) => a - b);
-  const m = s.length >> 1;
-  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
-};
 
 describe('the shipped agent at near and far targets in front', () => {
   const near = [0.3, 0.5, 0.7].flatMap(ring);
