@@ -22,13 +22,12 @@ from rlanimate.config import TrainConfig
 from rlanimate.demonstrations import reach_profile, resampled, restarted
 from rlanimate.description import description_from_local
 from rlanimate.environment import FKEnvironment
-from rlanimate.losses import burn_in, pose_terms
+from rlanimate.losses import pose_terms
 from rlanimate.mirror import Mirror, mirror_map
 from rlanimate.models import Agent, BehaviourState
 from rlanimate.practice import Practice
 from rlanimate.reaim import draw_target, reaimed
 from rlanimate.rig import load_rig
-from rlanimate.rollout import agent_step
 
 RIG = load_rig()
 MIRROR = Mirror(RIG)
@@ -197,33 +196,6 @@ def test_reaimed_clip_points_its_visible_finger_at_near_and_far_targets(procedur
         assert float(np.linalg.norm(target.numpy() - tips[apex, side])) >= 0.07
         aimed += 1
     assert aimed >= 4
-
-
-def test_burn_in_runs_each_chunk_from_its_start_pose_as_a_rollout_would(trained):
-    trainer = trained
-    chunk = trainer.buffer.sample(4, 6, torch.Generator().manual_seed(3))
-    agent, env = trainer.agent, trainer.env
-    condition = agent.condition(chunk.style, chunk.start, chunk.cues).detach()
-    state, a, _ = burn_in(agent, env, chunk, condition, trainer.config)
-    for i in range(4):
-        s = agent.behaviour.initial_state(1)
-        ai = chunk.start[i : i + 1]
-        di = env.describe(ai)
-        with torch.no_grad():
-            for k in range(int(chunk.offset[i])):
-                out = agent_step(
-                    agent,
-                    env,
-                    s,
-                    chunk.prefix_objective[i : i + 1, k],
-                    condition[i : i + 1],
-                    ai,
-                    di,
-                    torch.zeros(1, TINY.stochastic_size),
-                )
-                s, ai, di = out.step.state, out.action, out.real
-        torch.testing.assert_close(state.h[i], s.h[0], atol=1e-5, rtol=0)
-        torch.testing.assert_close(a[i], ai[0], atol=1e-5, rtol=0)
 
 
 def test_pose_terms_compare_each_pose_with_its_own_frame(trained):

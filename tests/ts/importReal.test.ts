@@ -299,9 +299,13 @@ describe.skipIf(!realData)('real Mixamo clips (../shared/mixamo)', () => {
     for (const e of summary.waving.testExaggeration)
       expect(e < lo || e > hi, `test wave ${e}`).toBe(true);
     expect(summary.import.rejected).toEqual([]);
-    expect(
-      summary.import.skipped.every((s: { file: string }) => /\/(idle|characters)\//.test(s.file)),
-    ).toBe(true);
+    // Only what is outside point/ and wave/ (idles, turns, characters) is skipped, and it says so.
+    const skipped: { file: string; reason: string }[] = summary.import.skipped;
+    expect(skipped.length).toBeGreaterThan(0);
+    for (const s of skipped) {
+      expect(s.file, s.file).not.toMatch(/\/(point|wave)\//);
+      expect(s.reason, s.file).toBe('not in a point/ or wave/ folder');
+    }
     const index = JSON.parse(readFileSync(join(out, 'index.json'), 'utf8'));
     const clip = (rel: string) => JSON.parse(readFileSync(join(out, rel), 'utf8'));
     const sources = (rels: string[]) => new Set(rels.map((rel) => clip(rel).provenance.source));

@@ -39,6 +39,9 @@ class Chunk:
     offset: torch.Tensor  # [C] k
     prefix_objective: torch.Tensor  # [C, max k, 6], zero-padded
     prefix_motion: torch.Tensor  # [C, max k, 45], zero-padded (the supervised ablation's inputs)
+    target: torch.Tensor  # [C, 3] the pointing target (zeros for waves)
+    hold: torch.Tensor  # [C, L] 1 at the point's hold
+    reference: torch.Tensor  # [C] 1 where the chunk's motion is one to imitate
 
 
 class EpisodeBuffer:
@@ -97,4 +100,7 @@ class EpisodeBuffer:
             offset=torch.tensor(offsets),
             prefix_objective=prefix(lambda ep: ep.demo.objective, 6),
             prefix_motion=prefix(lambda ep: ep.demo.motion, 45),
+            target=torch.stack([ep.demo.target for ep in episodes]),
+            hold=window(lambda ep: ep.demo.hold),
+            reference=torch.tensor([ep.demo.reference for ep in episodes]),
         )

@@ -8,7 +8,8 @@ import tomllib
 from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 
-VARIANTS: tuple[str, ...] = ("rlanimate", "single-state", "single-dynamics", "supervised")
+from .ablation import ABLATIONS, Ablation
+
 MODES: tuple[str, ...] = ("point", "wave", "both")
 RECIPES = Path(__file__).resolve().parents[1] / "recipes"
 
@@ -53,6 +54,18 @@ class TrainConfig:
     finger_weight: float = 0.5
     finger_delta: float = 0.02  # about 1.1 degrees
     style_weight: float = 0.001  # on the style vectors' squared norm
+    # The task terms (losses.py `task_terms`): the visible finger on the target at the hold, the
+    # hold steady, the hands out of the torso and head (and, waving, clear of the face). A share
+    # of pointing draws are task episodes: a target no clip was aimed at, and no motion to imitate.
+    task_probability: float = 0.0
+    aim_weight: float = 0.0
+    aim_delta: float = 0.035  # the finger's chord to the target's direction, about 2 degrees
+    steady_weight: float = 0.0
+    steady_delta: float = 0.002  # metres a step of the fingertip over the hold
+    body_weight: float = 0.0
+    body_delta: float = 0.01  # metres of overlap
+    body_margin_m: float = 0.01  # the gap kept between a hand and the torso or head
+    face_clearance_m: float = 0.10  # the gap kept between a waving hand and the head
     style_lr_scale: float = 10.0  # the style table's learning rate over the rest's
     # Each episode also enters the buffer mirrored (the other arm), at no extra sample episode.
     mirror: bool = True
@@ -71,13 +84,13 @@ class TrainConfig:
     model: ModelConfig = ModelConfig()
 
     def __post_init__(self) -> None:
-        if self.variant not in VARIANTS:
-            raise ValueError(f"variant must be one of {', '.join(VARIANTS)}, not {self.variant!r}")
+        if self.variant not in ABLATIONS:
+            raise ValueError(f"variant must be one of {', '.join(ABLATIONS)}, not {self.variant!r}")
         if self.mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}, not {self.mode!r}")
         if not 0.0 <= self.ema_decay < 1.0:
             raise ValueError(f"ema_decay must be in [0, 1), not {self.ema_decay}")
-        for f in ("reaim_probability", "restart_probability", "resample_probability"):
+        for f in ("reaim_probability", "restart_probability", "resample_probability", "task_probability"):
             if not 0.0 <= getattr(self, f) <= 1.0:
                 raise ValueError(f"{f} must be in [0, 1], not {getattr(self, f)}")
         lo, hi = self.resample_range
@@ -86,6 +99,11 @@ class TrainConfig:
         for f in ("epochs", "draws", "updates_per_epoch", "chunks", "chunk_length"):
             if getattr(self, f) < 1:
                 raise ValueError(f"{f} must be at least 1, not {getattr(self, f)}")
+
+    @property
+    def ablation(self) -> Ablation:
+        """What this run's variant turns off."""
+        return ABLATIONS[self.variant]
 
     def to_dict(self) -> dict:
         return asdict(self)

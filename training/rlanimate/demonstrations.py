@@ -29,6 +29,11 @@ from .rig import Rig
 
 # The hand has left its stance once the index base has travelled this fraction of its farthest.
 REACH_BLEND = 0.5
+# The point's hold: the frames where the index base is within this fraction of its farthest.
+HOLD_BAND = 0.9
+# A clip whose provenance has this key set is a task episode: its timing, style and start, a
+# target no clip was aimed at, and no motion to imitate (later augmentations keep the key).
+TASK = "task"
 
 
 @dataclass
@@ -44,6 +49,9 @@ class Demonstration:
     positions: torch.Tensor  # [F, 30] the reference's metric joints
     fingers: torch.Tensor  # [F, 2, 3] the reference's visible fingers, unit vectors
     shape: torch.Tensor  # [F, 4, 4] the finger rotations the runtime shows on the agent
+    target: torch.Tensor  # [3] the pointing target (root frame); zeros for a wave
+    hold: torch.Tensor  # [F] 1 at the frames of the point's hold (HOLD_BAND), 0 elsewhere
+    reference: float  # 1 where m_t is a motion to imitate, 0 for a task episode (no reference)
 
     @property
     def frames(self) -> int:
@@ -91,6 +99,9 @@ def demonstration(
         positions=positions.flatten(1).float(),
         fingers=F.normalize(tips - base, dim=-1).float(),
         shape=display_fingers(rig, env, shapes, clip.type, arm, clip.frames),
+        target=torch.tensor(clip.label["target"] if clip.type == "point" else [0.0, 0.0, 0.0]).float(),
+        hold=(reach_profile(clip, rig) >= HOLD_BAND).float() if clip.type == "point" else torch.zeros(clip.frames),
+        reference=0.0 if clip.provenance.get(TASK) else 1.0,
     )
 
 

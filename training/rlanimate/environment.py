@@ -23,8 +23,14 @@ class FKEnvironment:
     def __init__(self, rig: Rig, codec: ActionCodec, dtype: torch.dtype = torch.float32):
         self.codec = codec
         tips = [rig.index(f"{side}HandIndex4") for side in SIDES]
-        self.rig, joints = rig.subset(rig.description_joints + rig.effector_joints + tips)
+        head = [rig.index("Head"), rig.index("HeadTop_End")]
+        self.rig, joints = rig.subset(rig.description_joints + rig.effector_joints + tips + head)
         at = {j: k for k, j in enumerate(joints)}
+        self.head_slots = [at[j] for j in head]
+        self.limb_slots = {
+            part: [at[rig.index(f"{side}{joint}")] for side in SIDES]
+            for part, joint in (("elbow", "ForeArm"), ("wrist", "Hand"), ("collar", "Shoulder"))
+        }
         self.action_slots = [at[j] for j in codec.joints]
         self.base_slots = [at[rig.index(f"{side}HandIndex1")] for side in SIDES]
         self.tip_slots = [at[j] for j in tips]
@@ -59,6 +65,27 @@ class FKEnvironment:
         p = pose.positions
         joints = p[:, self.rig.description_joints]
         return joints, F.normalize(p[:, self.tip_slots] - p[:, self.base_slots], dim=-1)
+
+    def body(
+        self, action: torch.Tensor, fingers: torch.Tensor | None = None
+    ) -> tuple[torch.Tensor, torch.Tensor, dict[str, torch.Tensor]]:
+        """In one FK pass: the metric joints [B, 10, 3], the visible fingers [B, 2, 3], and the
+        points body.py's capsules are made of (elbows, wrists, index bases, fingertips [B, 2, 3];
+        hips, neck, head, head top [B, 3])."""
+        p = fk(self.local(action, fingers), self.offsets, self.rig.parents).positions
+        base, tip = p[:, self.base_slots], p[:, self.tip_slots]
+        collars = p[:, self.limb_slots["collar"]]
+        points = {
+            "elbow": p[:, self.limb_slots["elbow"]],
+            "wrist": p[:, self.limb_slots["wrist"]],
+            "base": base,
+            "tip": tip,
+            "hips": torch.zeros_like(collars[:, 0]),
+            "neck": collars.mean(1),
+            "head": p[:, self.head_slots[0]],
+            "head_top": p[:, self.head_slots[1]],
+        }
+        return p[:, self.rig.description_joints], F.normalize(tip - base, dim=-1), points
 
     def fingertips(self, action: torch.Tensor, fingers: torch.Tensor | None = None) -> torch.Tensor:
         """The index fingertips' positions [B, 2, 3] (left, right)."""

@@ -54,7 +54,7 @@ def training_styles(run: TrainedRun, data_dir: Path | None) -> tuple[list[dict],
 def export(
     run: TrainedRun, out: Path, evaluation: dict, data_dir: Path | None = None, fixture: Path | None = None
 ) -> dict:
-    if run.config.variant == "single-dynamics":
+    if not run.config.ablation.task_state:
         raise ValueError(
             "the single-dynamics ablation has no task state h and does not fit the three-file contract; export is for the other variants"
         )
@@ -62,7 +62,7 @@ def export(
     agent = run.agent.float().eval()
     spec = export_models(agent, out)
     env = FKEnvironment(run.rig, run.codec)
-    posterior = "previous-real-description" if run.config.variant == "single-state" else "portrayal"
+    posterior = run.config.ablation.posterior_input
     layout = step_layout(sizes_of(agent), posterior)
     step_spec = step_contract(layout)
     export_module(PackedStep(agent, layout), step_spec, out / "step.onnx")

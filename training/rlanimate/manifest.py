@@ -62,7 +62,7 @@ def manifest(
         "fps": rig.fps,
         "variant": config.variant,
         "mode": config.mode,
-        "posteriorInput": "previous-real-description" if config.variant == "single-state" else "portrayal",
+        "posteriorInput": config.ablation.posterior_input,
         "sizes": {
             "objective": OBJECTIVE_SIZE,
             "description": DESCRIPTION_SIZE,

@@ -22,6 +22,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from .ablation import ablation as ablation_of
 from .config import ModelConfig
 from .objective import TEMPO_FRAMES
 from .sizes import ACTION_SIZE, CUE_SIZE, DESCRIPTION_SIZE, FPS, OBJECTIVE_SIZE
@@ -254,7 +255,8 @@ class Agent(nn.Module):
         super().__init__()
         self.config = config
         self.variant = variant
-        single_dynamics = variant == "single-dynamics"
+        self.ablation = ablation_of(variant)
+        single_dynamics = not self.ablation.task_state
         self.portrayal = PortrayalModel(config)
         self.behaviour = BehaviourModel(config, single_dynamics)
         self.animation = AnimationModel(config, single_dynamics)
@@ -271,17 +273,3 @@ class Agent(nn.Module):
         """The start pose [B, 45] inside a condition."""
         s = self.config.style_size
         return condition[..., s : s + ACTION_SIZE]
-
-    def posterior_input(
-        self,
-        objective: torch.Tensor,
-        condition: torch.Tensor,
-        real_prev: torch.Tensor,
-        portrayed: torch.Tensor | None = None,
-    ) -> torch.Tensor:
-        """What the posterior is conditioned on: the portrayal model's self-description d_t
-        (`portrayed` where the caller computed it for many steps at once), or for the
-        single-state ablation the real description d'_{t-1} of the pose already reached."""
-        if self.variant == "single-state":
-            return real_prev
-        return self.portrayal(objective, condition) if portrayed is None else portrayed

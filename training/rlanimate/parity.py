@@ -11,6 +11,7 @@ import torch
 
 from .environment import FKEnvironment
 from .models import Agent
+from .rollout import agent_step, initial_carry
 from .sizes import ACTION_SIZE, CUE_SIZE
 from .step_export import split_row
 
@@ -39,9 +40,7 @@ def parity_rollout(agent: Agent, env: FKEnvironment, steps: int, seed: int) -> d
         conditions.append(agent.condition(style, start, cues).detach())
     objectives, noises, actions, condition_rows = [], [], [], []
     with torch.no_grad():
-        state = agent.behaviour.initial_state(1)
-        a = agent.start_in(conditions[0])
-        d_real = env.describe(a)
+        carry = initial_carry(agent, env, agent.start_in(conditions[0]))
         for t in range(steps):
             first = t < steps // 2
             kind = 1.0 if first else 2.0
@@ -55,15 +54,13 @@ def parity_rollout(agent: Agent, env: FKEnvironment, steps: int, seed: int) -> d
             ).float()[None]
             c = conditions[0 if first else 1]
             noise = 0.5 * torch.randn(1, z, generator=g)
-            d_in = agent.posterior_input(o, c, d_real)
-            step = agent.behaviour(state, o, c, d_in, a, noise)
-            beta = agent.animation(step.state, agent.start_in(c))
-            state, a = step.state, beta.mean
-            d_real = env.describe(a)
+            step = agent_step(agent, env, carry, o, c, noise)
+            carry = step.carry
             objectives.append(o[0])
             condition_rows.append(c[0])
             noises.append(noise[0])
-            actions.append(a[0])
+            actions.append(step.action[0])
+    state = carry.state
     return {
         "steps": steps,
         "objectives": torch.stack(objectives).tolist(),

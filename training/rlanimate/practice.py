@@ -13,7 +13,7 @@ from .buffer import Episode
 from .clips import Clip, style_group
 from .codec import ActionCodec, fitted_codec
 from .config import TrainConfig
-from .demonstrations import Demonstration, demonstration, resampled, restarted
+from .demonstrations import TASK, Demonstration, demonstration, resampled, restarted
 from .environment import FKEnvironment
 from .hand_shapes import hand_shapes_of
 from .mirror import Mirror
@@ -71,7 +71,9 @@ class Practice:
             queue.extend(ids[i] for i in torch.randperm(len(ids), generator=self.generator).tolist())
         clip = self.clips[queue.pop(0)]
         c = self.config
-        if kind == "point" and self._uniform() < c.reaim_probability:
+        if kind == "point" and c.task_probability > 0 and self._uniform() < c.task_probability:
+            clip = self._task(clip)
+        elif kind == "point" and self._uniform() < c.reaim_probability:
             clip = self._reaimed(clip)
         if self._uniform() < c.restart_probability:
             clip = restarted(clip, self.rig, self._stance(), clip.name + "-restart")
@@ -92,6 +94,13 @@ class Practice:
                 self.stances[a], self.stances[b], torch.full(self.stances.shape[1:2], u, dtype=torch.float64)
             )
         )
+
+    def _task(self, clip: Clip) -> Clip:
+        """A task episode: the clip's timing, style and start aimed at a target drawn over the
+        whole reachable range, with no motion to imitate (the task terms alone train it)."""
+        target = draw_target(self.rig, clip.label["arm"], self.generator)
+        label = {**clip.label, "target": [float(v) for v in target]}
+        return Clip(clip.name + "-task", label, clip.rotations, {**clip.provenance, TASK: True})
 
     def _reaimed(self, clip: Clip) -> Clip:
         """The clip pointing at a target drawn anywhere a person could point (reaim.py); the

@@ -127,15 +127,44 @@ def reaimed(rig: Rig, clip: Clip, target: torch.Tensor, name: str) -> Clip | Non
     return out
 
 
+# Where a user can click without the character turning (the runtime turns past 60 degrees of
+# ahead): about the pointing shoulder's rest position, azimuth from across the body (negative)
+# to the arm's own side, elevation, and distance (log-uniform, so a third of the targets are
+# within 0.7 m, where the elbow must bend and no clip reaches).
+AZIMUTH_DEG = (-45.0, 90.0)
+ELEVATION_DEG = (-60.0, 75.0)
+DISTANCE_M = (0.3, 3.0)
+BODY_MARGIN_M = 0.05  # a target this near the torso or head capsule is inside the body
+
+
+def inside_body(rig: Rig, target: torch.Tensor) -> bool:
+    """Whether `target` (root frame) lies within the torso or head capsule (body.py) of the
+    neutral pose, plus BODY_MARGIN_M: the targets the runtime refuses."""
+    from .body import HEAD_RADIUS_M, segment_distance
+    from .penetration import TORSO_RADIUS_M
+
+    p = fk(rig.neutral, rig.offsets, rig.parents).positions
+    neck = (p[rig.index("LeftShoulder")] + p[rig.index("RightShoulder")]) / 2
+    t = target.to(p.dtype)
+    torso = float(segment_distance(torch.zeros(3, dtype=p.dtype), neck, t, t))
+    head = float(segment_distance(p[rig.index("Head")], p[rig.index("HeadTop_End")], t, t))
+    return torso < TORSO_RADIUS_M + BODY_MARGIN_M or head < HEAD_RADIUS_M + BODY_MARGIN_M
+
+
 def draw_target(rig: Rig, arm: str, generator: torch.Generator) -> torch.Tensor:
-    """A target a person could point at with `arm`: azimuth -80..80 degrees, elevation -30..60,
-    0.4..3 m from the shoulder's rest position, the distance log-uniform (a quarter of the
-    targets nearer than 0.7 m, where the elbow must bend: the clips hold none)."""
+    """A target a person could point at with `arm` without turning: AZIMUTH_DEG (positive
+    towards the arm's own side), ELEVATION_DEG, DISTANCE_M from the shoulder's rest position;
+    drawn again where it falls inside the body."""
     from .objective import shoulder_rest_position
 
-    u = torch.rand(3, generator=generator, dtype=torch.float64)
-    az = math.radians(-80 + 160 * float(u[0]))
-    el = math.radians(-30 + 90 * float(u[1]))
-    r = 0.4 * (3.0 / 0.4) ** float(u[2])
+    side = 1.0 if arm == "left" else -1.0  # the character's left is +x
     s = shoulder_rest_position(rig, arm)
-    return s + r * torch.tensor([math.sin(az) * math.cos(el), math.sin(el), math.cos(az) * math.cos(el)])
+    while True:
+        u = torch.rand(3, generator=generator, dtype=torch.float64)
+        az = math.radians(AZIMUTH_DEG[0] + (AZIMUTH_DEG[1] - AZIMUTH_DEG[0]) * float(u[0]))
+        el = math.radians(ELEVATION_DEG[0] + (ELEVATION_DEG[1] - ELEVATION_DEG[0]) * float(u[1]))
+        r = DISTANCE_M[0] * (DISTANCE_M[1] / DISTANCE_M[0]) ** float(u[2])
+        direction = torch.tensor([side * math.sin(az) * math.cos(el), math.sin(el), math.cos(az) * math.cos(el)])
+        target = s + r * direction.to(s.dtype)
+        if not inside_body(rig, target):
+            return target

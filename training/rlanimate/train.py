@@ -26,10 +26,10 @@ from .clips import Dataset, load_dataset
 from .config import RECIPES, TrainConfig, load_recipe
 from .evaluation import Portrayer, evaluate_clips
 from .losses import chunk_losses
-from .models import Agent, BehaviourState, step_input
+from .models import Agent
 from .practice import Draw, Practice
 from .rig import load_rig
-from .rollout import agent_step
+from .rollout import initial_carry, sequence_inputs, unroll
 
 
 @dataclass
@@ -80,11 +80,8 @@ class Trainer:
     @torch.no_grad()
     def rollout(self, draws: list[Draw]) -> list[Episode]:
         """Rolls the agent out on several demonstrations at once (shorter ones padded with their
-        last objective), each from its own start pose."""
-        if self.config.variant == "single-state":
-            return [self._rollout_feeding_back(d.demo) for d in draws]
+        last objective), each from its own start pose, by the one recurrence (rollout.py)."""
         agent, env = self.agent, self.env
-        behaviour = agent.behaviour
         demos = [d.demo for d in draws]
         frames = max(d.frames for d in demos)
         condition = agent.condition(
@@ -92,47 +89,21 @@ class Trainer:
             torch.stack([d.start for d in demos]),
             torch.stack([d.cues for d in demos]),
         )
-        conditions = condition[:, None].expand(-1, frames, -1)
         objective = torch.stack(
             [torch.cat((d.objective, d.objective[-1:].expand(frames - d.frames, -1))) for d in demos]
         )
-        # x_t and d_t depend on o_t and c alone, h_t on x_t alone: computed for whole episodes.
-        x = step_input(objective, conditions, self.config.model.style_size)
-        portrayed = agent.portrayal(objective, conditions)
-        state = behaviour.initial_state(len(demos))
-        hs = None if behaviour.f1 is None else behaviour.f1.sequence(x, state.h)
         start = agent.start_in(condition)
-        a = start
-        actions = []
-        for t in range(frames):
-            noise = torch.randn(len(demos), self.config.model.stochastic_size, generator=self.generator)
-            h = state.h if hs is None else hs[:, t]
-            g, _, z = behaviour.dynamics(h, x[:, t], state, portrayed[:, t], a, noise)
-            state = BehaviourState(h, g, z)
-            a = agent.animation(state, start).mean
-            actions.append(a)
-        action = torch.stack(actions, 1)
+        carry = initial_carry(agent, env, start)
+        inputs = sequence_inputs(agent, objective, condition, carry.state.h)
+        z = self.config.model.stochastic_size
+        noise = torch.stack([torch.randn(len(demos), z, generator=self.generator) for _ in range(frames)], 1)
+        _, steps = unroll(agent, env, carry, inputs, start, noise)
+        action = torch.stack([s.action for s in steps], 1)
         out = []
         for i, d in enumerate(demos):
             mine = action[i, : d.frames]
             out.append(Episode(d, mine, env.describe(mine)))
         return out
-
-    def _rollout_feeding_back(self, demo) -> Episode:
-        """The single-state ablation's rollout: each step reads the real description of the last."""
-        agent, env = self.agent, self.env
-        condition = agent.condition(torch.tensor([demo.style]), demo.start[None], demo.cues[None])
-        state = agent.behaviour.initial_state(1)
-        a = demo.start[None]
-        d = env.describe(a)
-        actions, reals = [], []
-        for t in range(demo.frames):
-            noise = torch.randn(1, self.config.model.stochastic_size, generator=self.generator)
-            out = agent_step(agent, env, state, demo.objective[t][None], condition, a, d, noise)
-            state, a, d = out.step.state, out.action, out.real
-            actions.append(a[0])
-            reals.append(d[0])
-        return Episode(demo, torch.stack(actions), torch.stack(reals))
 
     def collect(self) -> None:
         kinds = ["point", "wave"] if self.config.mode == "both" else [self.config.mode]
