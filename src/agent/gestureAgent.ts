@@ -57,12 +57,30 @@ export function pointGesture(rig: Rig, target: ArrayLike<number>, arm?: Arm): Ge
   return { type: 'point', target: Array.from(t), arm: side };
 }
 
+/** A value as a reader would write it: NaN and Infinity as themselves, not JSON's null. */
+export function shown(value: unknown): string {
+  if (typeof value === 'number') return String(value);
+  if (Array.isArray(value) || ArrayBuffer.isView(value))
+    return `[${Array.from(value as ArrayLike<unknown>, shown).join(', ')}]`;
+  if (value === undefined || typeof value === 'function') return String(value);
+  try {
+    return JSON.stringify(value) ?? String(value);
+  } catch {
+    return String(value);
+  }
+}
+
 function checkTarget(t: ArrayLike<number>): ArrayLike<number> {
-  if (!t || t.length !== 3 || !Array.from(t).every(Number.isFinite))
-    throw new Error(
-      `point: target must be three finite numbers, not ${JSON.stringify(Array.from(t ?? []))}`,
-    );
+  const numbers =
+    (Array.isArray(t) || ArrayBuffer.isView(t)) && (t as ArrayLike<unknown>).length === 3;
+  if (!numbers || !Array.from(t).every((v) => typeof v === 'number' && Number.isFinite(v)))
+    throw new Error(`point: target must be three finite numbers, not ${shown(t)}`);
   return t;
+}
+
+function checkOptions(call: 'point' | 'wave', options: unknown, example: string): void {
+  if (typeof options !== 'object' || options === null || Array.isArray(options))
+    throw new Error(`${call}: options must be an object such as ${example}, not ${shown(options)}`);
 }
 
 export interface GestureEnd {
@@ -152,6 +170,7 @@ export class GestureAgent {
    * The gesture's target is in the root frame of the heading it is made from.
    */
   point(options: PointOptions, queue = false): Gesture {
+    checkOptions('point', options, '{ target: [x, y, z] }');
     const t = checkTarget(options.target);
     // A queued point starts where the gestures before it leave the character facing.
     const from = queue && this.active ? this.plannedHeading() : this.heading;
@@ -171,6 +190,7 @@ export class GestureAgent {
 
   /** Waves with one arm, exaggeration in [0, 1]. Interrupts the current gesture unless queued. */
   wave(options: WaveOptions, queue = false): Gesture {
+    checkOptions('wave', options, "{ arm: 'right', exaggeration: 0.5 }");
     return this.begin(
       { type: 'wave', arm: options.arm, exaggeration: options.exaggeration },
       options.frames ?? this.host.defaultFrames.wave,

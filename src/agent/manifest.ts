@@ -110,8 +110,19 @@ export function checkManifest(value: unknown, rig: Rig): AgentManifest {
     fail(
       'format version 1 predates the condition input (style, start pose and cues) of format 2; re-export the agent with python -m rlanimate.export',
     );
+  if (typeof m.formatVersion !== 'number')
+    fail(
+      `formatVersion must be a number (${FORMAT_VERSION}), not ${typeof m.formatVersion} ${JSON.stringify(m.formatVersion)}`,
+    );
   if (m.formatVersion !== FORMAT_VERSION)
     fail(`format version ${m.formatVersion} is not supported (expected ${FORMAT_VERSION})`);
+  if (typeof m.fps !== 'number')
+    fail(`fps must be a number (the models' rate, ${rig.fps}), not ${JSON.stringify(m.fps)}`);
+  if (m.fps !== rig.fps)
+    fail(
+      `fps is ${m.fps}, but the models were trained at the rig's ${rig.fps} steps a second: the runtime steps them at that rate whatever the display's`,
+    );
+  checkTraining(m.training);
   if (m.rigSha256 !== rig.sha256)
     fail(
       `trained for rig ${String(m.rigSha256).slice(0, 12)}, but this library's rig is ${rig.sha256.slice(0, 12)}`,
@@ -135,6 +146,7 @@ export function checkManifest(value: unknown, rig: Rig): AgentManifest {
   checkRestPose(m.restPose, rig);
   checkStyles(m as AgentManifest);
   checkModelNames(m as AgentManifest);
+  if (m.models?.step !== undefined) checkEntry('step', m.models.step);
   const declared = tensorSizes(m as AgentManifest);
   for (const [key, size] of [
     ['behaviour.h_prev', s!.h],
@@ -148,8 +160,38 @@ export function checkManifest(value: unknown, rig: Rig): AgentManifest {
   ] as const) {
     if (declared[key] !== size) fail(`${key} has ${declared[key]} features but sizes say ${size}`);
   }
-  if (m.models?.step) checkStep(m.models.step, m as AgentManifest);
+  if (m.models?.step !== undefined) checkStep(m.models.step, m as AgentManifest);
   return m as AgentManifest;
+}
+
+function checkTraining(training: unknown): void {
+  if (!training || typeof training !== 'object' || Array.isArray(training))
+    fail("training is missing: the run's record (python -m rlanimate.export writes it)");
+  const mean = (training as AgentManifest['training']).meanFrames;
+  if (mean === undefined) return;
+  if (!mean || typeof mean !== 'object') fail('training.meanFrames must be an object');
+  for (const type of ['point', 'wave'] as const) {
+    const n = mean[type];
+    if (n !== undefined && !(typeof n === 'number' && Number.isFinite(n) && n >= 2 && n <= 3000))
+      fail(`training.meanFrames.${type} must be a number of frames from 2 to 3000, not ${JSON.stringify(n)}`);
+  }
+}
+
+function checkEntry(name: string, e: Partial<ModelEntry> | undefined): void {
+  if (!e || typeof e !== 'object') fail(`models.${name} is missing`);
+  if (typeof e.file !== 'string' || e.file === '') fail(`models.${name}.file must be a file name`);
+  if (typeof e.sha256 !== 'string' || !/^[0-9a-f]{64}$/.test(e.sha256))
+    fail(`models.${name}.sha256 must be the file's sha256, 64 hex digits`);
+  for (const side of ['inputs', 'outputs'] as const) {
+    const list = e[side];
+    if (!Array.isArray(list)) fail(`models.${name}.${side} must be a list of tensors`);
+    list.forEach((t, k) => {
+      if (!t || typeof t.name !== 'string' || !Array.isArray(t.shape) || t.shape.length !== 2)
+        fail(`models.${name}.${side}[${k}] must have a name and a shape [batch, features]`);
+      if (!Number.isInteger(t.shape[1]) || (t.shape[1] as number) < 1)
+        fail(`models.${name}.${side}[${k}].shape[1] must be a positive integer`);
+    });
+  }
 }
 
 function checkCondition(m: AgentManifest): void {
@@ -220,9 +262,11 @@ function checkStyles(m: AgentManifest): void {
 
 function checkModelNames(m: AgentManifest): void {
   const names = (xs: TensorSpec[] | undefined) => (xs ?? []).map((x) => x.name).join(',');
+  if (!m.models || typeof m.models !== 'object') fail('models is missing');
   for (const name of MODEL_NAMES) {
-    const e = m.models?.[name];
+    const e = m.models[name];
     if (!e || typeof e.file !== 'string') fail(`no entry for ${name}.onnx`);
+    checkEntry(name, e);
     const want = EXPECTED[name];
     if (names(e.inputs) !== want.inputs.join(','))
       fail(`${name} inputs are [${names(e.inputs)}], expected [${want.inputs.join(',')}]`);

@@ -183,12 +183,27 @@ export class AgentPool implements AgentHost {
    * Advances the display clock by `deltaSeconds` and runs the steps it owes at the models' rate
    * (1 / fps each), at most `maxStepsPerUpdate`; then sets each agent's displayPose between its
    * last two stepped poses. Resolves with the number of steps run. Safe to call again while a
-   * call is in flight: the time is added and the running call takes the steps.
+   * call is in flight: the time is added and the running call takes the steps. Never throws in
+   * a render loop: a zero or negative delta (a first animation frame can be stamped before the
+   * time taken just before it) counts as 0, and so does a non-finite one, with a warning once.
    */
   update(deltaSeconds: number): Promise<number> {
-    this.clock.advance(deltaSeconds);
+    this.clock.advance(this.displayDelta(deltaSeconds));
     if (!this.updating) this.updating = this.runOwedSteps().finally(() => (this.updating = null));
     return this.updating;
+  }
+
+  private warnedDelta = false;
+
+  private displayDelta(seconds: number): number {
+    if (typeof seconds === 'number' && Number.isFinite(seconds)) return Math.max(0, seconds);
+    if (!this.warnedDelta) {
+      this.warnedDelta = true;
+      console.warn(
+        `rlanimate: AgentPool.update() takes the seconds since the last update; ${String(seconds)} was taken as 0 (warned once)`,
+      );
+    }
+    return 0;
   }
 
   private async runOwedSteps(): Promise<number> {

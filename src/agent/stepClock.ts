@@ -28,11 +28,13 @@ export class StepClock {
       throw new Error(`the time since the last update must be seconds >= 0, not ${seconds}`);
     this.elapsed += seconds;
     // A hair of slack so that, say, two 1/60 s deltas make one 1/30 s step despite rounding.
-    const steps = Math.floor(this.elapsed / this.stepSeconds + 1e-9);
-    this.elapsed = Math.max(0, this.elapsed - steps * this.stepSeconds);
+    // Counts stay exact integers: a stall of any length owes at most MAX_SAFE_INTEGER steps.
+    const steps = Math.min(Math.floor(this.elapsed / this.stepSeconds + 1e-9), Number.MAX_SAFE_INTEGER);
+    this.elapsed =
+      steps === Number.MAX_SAFE_INTEGER ? 0 : Math.max(0, this.elapsed - steps * this.stepSeconds);
     this.owed += steps;
     if (this.owed > this.maxOwed) {
-      this.dropped += this.owed - this.maxOwed;
+      this.dropped = Math.min(Number.MAX_SAFE_INTEGER, this.dropped + (this.owed - this.maxOwed));
       this.owed = this.maxOwed;
     }
   }

@@ -1,3 +1,4 @@
+import { strictNumber } from './strictNumber.ts';
 import { parseArgs } from 'node:util';
 import { directoryReader } from '../agent/nodeReader.ts';
 import { formatBrowserBench, runBrowserBench } from '../bench/browserBench.ts';
@@ -12,7 +13,7 @@ export const benchUsage =
   '  rlanimate bench --browser [--agents 1,8,64,256] [--repeats N] [--frames N] [--json]';
 
 const positiveInteger = (name: string, text: string, least = 1) => {
-  const n = Number(text);
+  const n = strictNumber(text);
   if (!Number.isInteger(n) || n < least)
     throw new UsageError(`--${name} must be an integer of at least ${least}, not '${text}'`);
   return n;
@@ -64,7 +65,7 @@ async function browserBench(values: {
         `--${name} does not apply to bench --browser (it measures the demo build and its models; see --repeats and --frames)`,
       );
   const agents = values.agents?.split(',').map((n) => {
-    const size = Number(n);
+    const size = strictNumber(n);
     if (!Number.isInteger(size) || size < 1 || size > 1024)
       throw new UsageError(`--agents must list pool sizes from 1 to 1024, not '${values.agents}'`);
     return size;

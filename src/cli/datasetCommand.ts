@@ -1,3 +1,4 @@
+import { strictNumber } from './strictNumber.ts';
 import { spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { parseArgs } from 'node:util';
@@ -8,7 +9,7 @@ import { typeFromFolder } from '../import/importFile.ts';
 import { importBatch, type Rejection, type SourceFile } from '../import/importBatch.ts';
 import { listMotionFiles, readSource } from '../import/sourceFiles.ts';
 import { canonicalRig, shoulderRestPosition } from '../rig/index.ts';
-import { UsageError } from './errors.ts';
+import { UsageError, fileProblem } from './errors.ts';
 
 export const datasetUsage =
   'rlanimate dataset --source procedural|DIR --out data/NAME [--seed N] [--force] [--keep-flagged] [--no-contact-sheet]';
@@ -69,7 +70,7 @@ export async function datasetCommand(argv: string[]): Promise<string> {
     strict: true,
   });
   if (!values.source || !values.out) throw new UsageError(`usage: ${datasetUsage}`);
-  const seed = Number(values.seed);
+  const seed = strictNumber(values.seed);
   if (!Number.isInteger(seed) || seed < 0)
     throw new UsageError(`--seed must be a non-negative integer, not '${values.seed}'`);
   const rig = canonicalRig;
@@ -90,7 +91,8 @@ export async function datasetCommand(argv: string[]): Promise<string> {
       values.force,
     );
   } catch (e) {
-    throw new UsageError((e as Error).message);
+    const file = fileProblem(e);
+    throw new UsageError(file ? `--out: ${file}` : (e as Error).message);
   }
   // The contact sheets are drawn by the Python side (matplotlib), when its environment is there.
   let contactSheet: string[] | string =

@@ -1,3 +1,4 @@
+import { strictNumber } from './strictNumber.ts';
 import { readFileSync } from 'node:fs';
 import { parseArgs } from 'node:util';
 import { fuzzImporter, summarizeFuzz } from '../import/fuzz.ts';
@@ -20,8 +21,8 @@ export async function fuzzCommand(argv: string[]): Promise<CommandResult> {
     strict: true,
   });
   if (positionals.length !== 1) throw new UsageError(`usage: ${fuzzUsage}`);
-  const cases = Number(values.cases),
-    seed = Number(values.seed);
+  const cases = strictNumber(values.cases),
+    seed = strictNumber(values.seed);
   if (!Number.isInteger(cases) || cases < 1)
     throw new UsageError(`--cases must be a positive integer, not '${values.cases}'`);
   if (!Number.isInteger(seed) || seed < 0)

@@ -1,3 +1,4 @@
+import { strictNumber } from './strictNumber.ts';
 import { existsSync, renameSync, statSync, writeFileSync } from 'node:fs';
 import { dirname } from 'node:path';
 import { parseArgs } from 'node:util';
@@ -58,7 +59,7 @@ export async function generateCommand(argv: string[]): Promise<string> {
   }
   const m = models.manifest;
   const type = values.type;
-  const frames = values.frames === undefined ? defaultFrames(m)[type] : Number(values.frames);
+  const frames = values.frames === undefined ? defaultFrames(m)[type] : strictNumber(values.frames);
   const styleName = values.style ?? m.defaultStyles[type];
   let gesture: Gesture, style: Float32Array;
   try {
@@ -74,7 +75,7 @@ export async function generateCommand(argv: string[]): Promise<string> {
       gesture = {
         type: 'wave',
         arm: (values.arm ?? 'right') as Arm,
-        exaggeration: Number(values.exaggeration),
+        exaggeration: strictNumber(values.exaggeration),
       };
     }
     gestureHead(rig, gesture); // the gesture's own checks, named as such

@@ -2,21 +2,31 @@
  * `rlanimate probe`: what an agent does where no clip says what it should (src/eval/probe.ts):
  * pointing at random targets, waving at fixed exaggerations, gestures at 0.4x and 1.5x length.
  */
+import { strictNumber } from './strictNumber.ts';
 import { parseArgs } from 'node:util';
 import { directoryReader } from '../agent/nodeReader.ts';
 import { loadModels, type AgentModels } from '../agent/sessions.ts';
-import { probe, type ProbeResult } from '../eval/probe.ts';
+import { MAX_PROBE_TARGETS, probe, type ProbeResult } from '../eval/probe.ts';
 import { canonicalRig } from '../rig/index.ts';
 import { commandLine } from './commandLine.ts';
 import { UsageError } from './errors.ts';
 
-export const probeUsage = 'rlanimate probe --models DIR [--targets 100] [--seed 1] [--json]';
+export const probeUsage = `rlanimate probe --models DIR [--targets 100 (1 to ${MAX_PROBE_TARGETS})] [--seed 1] [--json]`;
 
-function positiveInteger(value: string | undefined, name: string, fallback: number): number {
+function positiveInteger(
+  value: string | undefined,
+  name: string,
+  fallback: number,
+  most = Number.MAX_SAFE_INTEGER,
+): number {
   if (value === undefined) return fallback;
-  const n = Number(value);
-  if (!Number.isInteger(n) || n < 1)
-    throw new UsageError(`--${name} must be a positive integer, not '${value}'`);
+  const n = strictNumber(value);
+  if (!Number.isInteger(n) || n < 1 || n > most)
+    throw new UsageError(
+      most < Number.MAX_SAFE_INTEGER
+        ? `--${name} must be an integer from 1 to ${most}, not '${value}'`
+        : `--${name} must be a positive integer, not '${value}'`,
+    );
   return n;
 }
 
@@ -33,10 +43,23 @@ function table(r: ProbeResult): string {
   lines.push(
     `${'all'.padEnd(38)} ${f(r.pointingAll.medianDeg).padStart(10)} ${''.padStart(9)} ${String(r.pointingAll.near).padStart(15)} ${f(r.pointingAll.nearMedianDeg).padStart(17)}`,
   );
-  lines.push('', 'waves: swings (reversals of at least 8 degrees) and their mean amplitude');
+  const a = r.pointingAll;
+  lines.push(
+    '',
+    'finger median deg by distance from the shoulder and by side (all styles):',
+    `  ${Object.entries(a.bands)
+      .map(([band, g]) => `${band} m ${f(g.medianDeg)} (${g.targets})`)
+      .join(', ')}`,
+    `  own side ${f(a.sides.own.medianDeg)} (${a.sides.own.targets}), across the body ${f(a.sides.across.medianDeg)} (${a.sides.across.targets})`,
+    `hold drift ${f(a.holdDriftCm.median)} cm median, ${f(a.holdDriftCm.max)} cm at most; hand in the head ${f(a.handHeadPenetrationCm)} cm at most`,
+  );
+  lines.push(
+    '',
+    'waves: swings (reversals of at least 8 degrees), their mean amplitude, the wrist\'s side-to-side travel and the hand\'s least gap to the head',
+  );
   for (const w of r.waves)
     lines.push(
-      `${w.style.padEnd(38)} ${w.arm.padEnd(5)} exaggeration ${w.exaggeration.toFixed(1)}: ${w.reversals} reversals, ${f(w.amplitudeDeg)} deg`,
+      `${w.style.padEnd(38)} ${w.arm.padEnd(5)} exaggeration ${w.exaggeration.toFixed(1)}: ${w.reversals} reversals, ${f(w.amplitudeDeg)} deg, travel ${f(w.wristTravelCm)} cm, face clearance ${f(w.faceClearanceCm)} cm`,
     );
   lines.push(
     '',
@@ -61,7 +84,7 @@ export async function probeCommand(argv: string[]): Promise<string> {
     strict: true,
   });
   if (!values.models) throw new UsageError(`usage: ${probeUsage}`);
-  const targets = positiveInteger(values.targets, 'targets', 100);
+  const targets = positiveInteger(values.targets, 'targets', 100, MAX_PROBE_TARGETS);
   const seed = positiveInteger(values.seed, 'seed', 1);
   let models: AgentModels;
   try {

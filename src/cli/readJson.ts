@@ -1,3 +1,4 @@
+import { strictNumber } from './strictNumber.ts';
 import { readFileSync } from 'node:fs';
 import { UsageError } from './errors.ts';
 
@@ -21,7 +22,7 @@ export function readJsonFile(path: string, what: string): unknown {
 
 /** "x,y,z" -> three finite numbers. */
 export function parseVector3(text: string, what: string): [number, number, number] {
-  const parts = text.split(',').map((s) => Number(s.trim()));
+  const parts = text.split(',').map((s) => strictNumber(s.trim()));
   if (
     parts.length !== 3 ||
     parts.some((v) => !Number.isFinite(v)) ||

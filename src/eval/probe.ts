@@ -1,10 +1,13 @@
 /**
  * What an agent does where no clip says what it should (docs/contract.md, "Evaluation"), from
  * its rest pose and with aim correction off, so the numbers are the models' own:
- * - pointing anywhere: random targets a person could point at (both arms; azimuth -80 to 80,
- *   elevation -30 to 60 degrees, 0.4 to 3 m from the shoulder; none inside the torso), the
- *   visible finger's error at the hold, per style and for targets nearer than 0.7 m;
- * - waving: every wave style at exaggerations 0, 0.5 and 1 with each arm, its swings;
+ * - pointing anywhere a user can click without a turn: random targets (both arms; azimuth from
+ *   45 degrees across the body to 90 to the arm's own side, elevation -60 to 75 degrees, 0.3 to
+ *   3 m from the shoulder, log-uniform; none inside the torso or head), the visible finger's
+ *   error at the hold per style, by distance band and by side, the hold's drift and the hands'
+ *   depth in the head;
+ * - waving: every wave style at exaggerations 0, 0.5 and 1 with each arm, its swings, the
+ *   wrist's side-to-side travel and the hand's clearance from the face;
  * - durations: 0.4x and 1.5x of the class's mean length, the largest joint step and the torso
  *   penetration.
  */
@@ -14,31 +17,67 @@ import type { AgentModels } from '../agent/sessions.ts';
 import { drawTarget } from '../data/procedural/generate.ts';
 import { SeededRandom } from '../data/random.ts';
 import {
+  faceClearanceM,
   fingerErrorDeg,
+  handHeadPenetrationM,
+  holdDriftM,
   maxJointStepM,
   segmentDistance,
   torsoPenetrationM,
   waveSwings,
+  wristTravelM,
+  HEAD_RADIUS_M,
   TORSO_RADIUS_M,
+  type HeadSequence,
 } from '../metrics/index.ts';
 import { describeLocalPose } from '../rig/description.ts';
+import { createPoseBuffers, fkRig } from '../rig/fk.ts';
 import { shoulderRestPosition, type Arm, type Gesture } from '../rig/objective.ts';
 import type { Rig } from '../rig/rig.ts';
 
-export const PROBE_RANGES = { azimuth: [-80, 80], elevation: [-30, 60], distance: [0.4, 3] };
+/** Azimuth positive towards the pointing arm's own side, about its shoulder's rest position. */
+export const PROBE_RANGES = { azimuth: [-45, 90], elevation: [-60, 75], distance: [0.3, 3] };
 export const NEAR_M = 0.7;
+/** The distance bands (metres from the shoulder) the finger's error is reported in. */
+export const DISTANCE_BANDS: [number, number][] = [
+  [0.3, 0.5],
+  [0.5, 0.7],
+  [0.7, 1],
+  [1, 3],
+];
+/** The most targets a probe takes: each is a portrayal per style, kept in memory. */
+export const MAX_PROBE_TARGETS = 100_000;
+const PROBE_BATCH = 256;
 export const WAVE_EXAGGERATIONS = [0, 0.5, 1];
 export const DURATION_SCALES = [0.4, 1.5];
-/** A target this close to the torso's axis is on the body, not something to point at. */
-const BODY_MARGIN_M = 0.1;
+/** A target this close to the torso's axis or the head is on the body, not something to point at. */
+const BODY_MARGIN_M = 0.05;
 
-export interface PointingProbe {
-  style: string;
+export type Side = 'own' | 'across';
+
+/** The finger's median error over the targets of one band or side (null where there are none). */
+export interface ErrorGroup {
+  targets: number;
+  medianDeg: number | null;
+}
+
+export interface PointingSummary {
   targets: number;
   medianDeg: number;
-  maxDeg: number;
   near: number;
   nearMedianDeg: number | null;
+  /** By distance band, keyed "0.3-0.5" and so on (DISTANCE_BANDS). */
+  bands: Record<string, ErrorGroup>;
+  sides: Record<Side, ErrorGroup>;
+  /** The fingertip's drift over the hold (holdDriftM), centimetres: median and largest. */
+  holdDriftCm: { median: number; max: number };
+  /** Either hand's depth in the head at worst, centimetres. */
+  handHeadPenetrationCm: number;
+}
+
+export interface PointingProbe extends PointingSummary {
+  style: string;
+  maxDeg: number;
 }
 
 export interface WaveProbe {
@@ -47,6 +86,11 @@ export interface WaveProbe {
   exaggeration: number;
   reversals: number;
   amplitudeDeg: number;
+  /** The wrist's side-to-side travel while the forearm is raised, centimetres. */
+  wristTravelCm: number;
+  /** The waving hand's least gap to the head, centimetres (negative: in it). */
+  faceClearanceCm: number;
+  handHeadPenetrationCm: number;
 }
 
 export interface DurationProbe {
@@ -62,7 +106,7 @@ export interface ProbeResult {
   seed: number;
   pointing: PointingProbe[];
   /** Over every style and target. */
-  pointingAll: { targets: number; medianDeg: number; near: number; nearMedianDeg: number | null };
+  pointingAll: PointingSummary;
   waves: WaveProbe[];
   durations: DurationProbe[];
 }
@@ -76,30 +120,103 @@ const median = (xs: number[]) => {
       : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
 };
 
-/** Random targets for alternating arms, off the body. */
-export function probeTargets(
-  rig: Rig,
-  count: number,
-  seed: number,
-): { arm: Arm; target: [number, number, number]; distance: number }[] {
+export const bandName = ([lo, hi]: [number, number]) => `${lo}-${hi}`;
+
+export interface ProbeTarget {
+  arm: Arm;
+  target: [number, number, number];
+  /** From the pointing shoulder's rest position, metres. */
+  distance: number;
+  side: Side;
+}
+
+/** Random targets for alternating arms over PROBE_RANGES, off the body. */
+export function probeTargets(rig: Rig, count: number, seed: number): ProbeTarget[] {
+  if (!Number.isInteger(count) || count < 1 || count > MAX_PROBE_TARGETS)
+    throw new Error(`targets must be an integer from 1 to ${MAX_PROBE_TARGETS}, not ${count}`);
   const rng = new SeededRandom(seed);
-  const out: { arm: Arm; target: [number, number, number]; distance: number }[] = [];
-  // The torso's axis at rest, as the penetration metric takes it: hips to the collars' midpoint.
+  const out: ProbeTarget[] = [];
+  // The torso's axis and the head at rest, as the penetration metrics take them.
   const d = describeLocalPose(rig, rig.neutral);
   const hips = [0, 0, 0];
   const neck = [0, 1, 2].map((c) => (d[12 + c] + d[12 + 15 + c]) / 2);
+  const rest = fkRig(rig, rig.neutral).positions;
+  const headAt = (name: string) => [0, 1, 2].map((c) => rest[rig.index(name) * 3 + c]);
+  const head = headAt('Head'),
+    top = headAt('HeadTop_End');
+  const [az0, az1] = PROBE_RANGES.azimuth,
+    [el0, el1] = PROBE_RANGES.elevation,
+    [r0, r1] = PROBE_RANGES.distance;
   while (out.length < count) {
     const arm: Arm = out.length % 2 ? 'right' : 'left';
-    const target = drawTarget(rig, rng, arm, PROBE_RANGES);
-    if (segmentDistance(hips, neck, target, target) < TORSO_RADIUS_M + BODY_MARGIN_M) continue;
+    const own = arm === 'left' ? 1 : -1; // the character's left is +x
+    const az = (rng.uniform(az0, az1) * Math.PI) / 180;
+    const el = (rng.uniform(el0, el1) * Math.PI) / 180;
+    const r = r0 * Math.pow(r1 / r0, rng.uniform(0, 1));
     const s = shoulderRestPosition(rig, arm);
-    out.push({
-      arm,
-      target,
-      distance: Math.hypot(target[0] - s[0], target[1] - s[1], target[2] - s[2]),
-    });
+    const target: [number, number, number] = [
+      s[0] + own * r * Math.sin(az) * Math.cos(el),
+      s[1] + r * Math.sin(el),
+      s[2] + r * Math.cos(az) * Math.cos(el),
+    ];
+    if (segmentDistance(hips, neck, target, target) < TORSO_RADIUS_M + BODY_MARGIN_M) continue;
+    if (segmentDistance(head, top, target, target) < HEAD_RADIUS_M + BODY_MARGIN_M) continue;
+    out.push({ arm, target, distance: r, side: own * target[0] >= 0 ? 'own' : 'across' });
   }
   return out;
+}
+
+/** The head's axis (Head, HeadTop_End) of each pose, by FK. */
+export function headSequence(rig: Rig, poses: Float64Array[]): HeadSequence {
+  const head = rig.index('Head'),
+    top = rig.index('HeadTop_End');
+  const data = new Float64Array(poses.length * 6);
+  const buffers = createPoseBuffers(rig.joints.length);
+  poses.forEach((pose, t) => {
+    const p = fkRig(rig, pose, buffers).positions;
+    for (let c = 0; c < 3; c++) {
+      data[t * 6 + c] = p[head * 3 + c];
+      data[t * 6 + 3 + c] = p[top * 3 + c];
+    }
+  });
+  return { frames: poses.length, data };
+}
+
+interface PointMeasure {
+  deg: number;
+  driftCm: number;
+  headCm: number;
+  target: ProbeTarget;
+}
+
+function group(measures: PointMeasure[]): ErrorGroup {
+  return {
+    targets: measures.length,
+    medianDeg: measures.length ? median(measures.map((m) => m.deg)) : null,
+  };
+}
+
+function summary(measures: PointMeasure[]): PointingSummary {
+  const near = measures.filter((m) => m.target.distance < NEAR_M);
+  const drift = measures.map((m) => m.driftCm);
+  return {
+    targets: measures.length,
+    medianDeg: median(measures.map((m) => m.deg)),
+    near: near.length,
+    nearMedianDeg: near.length ? median(near.map((m) => m.deg)) : null,
+    bands: Object.fromEntries(
+      DISTANCE_BANDS.map((b) => [
+        bandName(b),
+        group(measures.filter((m) => m.target.distance >= b[0] && m.target.distance < b[1])),
+      ]),
+    ),
+    sides: {
+      own: group(measures.filter((m) => m.target.side === 'own')),
+      across: group(measures.filter((m) => m.target.side === 'across')),
+    },
+    holdDriftCm: { median: median(drift), max: Math.max(...drift) },
+    handHeadPenetrationCm: Math.max(...measures.map((m) => m.headCm)),
+  };
 }
 
 export async function probe(
@@ -114,26 +231,34 @@ export async function probe(
   const targets = probeTargets(rig, options.targets ?? 100, seed);
 
   const pointing: PointingProbe[] = [];
-  const all: { deg: number; near: boolean }[] = [];
+  const all: PointMeasure[] = [];
   for (const style of styles.filter((s) => s.type === 'point')) {
-    const requests: PortrayalRequest[] = targets.map(({ arm, target }) => ({
-      gesture: { type: 'point', arm, target } as Gesture,
-      frames: frames.point,
-      style: style.vector,
-    }));
-    const out = await portrayBatch(models, rig, requests, { poses: false });
-    const errors = out.map((p, k) =>
-      fingerErrorDeg(p.positions, p.tips, targets[k].target, targets[k].arm),
-    );
-    const near = errors.filter((_, k) => targets[k].distance < NEAR_M);
-    errors.forEach((deg, k) => all.push({ deg, near: targets[k].distance < NEAR_M }));
+    const measures: PointMeasure[] = [];
+    // A batch at a time, so that the poses kept for the head stay a few megabytes.
+    for (let at = 0; at < targets.length; at += PROBE_BATCH) {
+      const batch = targets.slice(at, at + PROBE_BATCH);
+      const requests: PortrayalRequest[] = batch.map(({ arm, target }) => ({
+        gesture: { type: 'point', arm, target } as Gesture,
+        frames: frames.point,
+        style: style.vector,
+      }));
+      const out = await portrayBatch(models, rig, requests);
+      out.forEach((p, k) => {
+        const { arm, target } = batch[k];
+        const head = headSequence(rig, p.poses);
+        measures.push({
+          deg: fingerErrorDeg(p.positions, p.tips, target, arm),
+          driftCm: 100 * holdDriftM(p.positions, p.tips, arm),
+          headCm: 100 * handHeadPenetrationM(p.positions, p.tips, head),
+          target: batch[k],
+        });
+      });
+    }
+    for (const x of measures) all.push(x);
     pointing.push({
       style: style.name,
-      targets: errors.length,
-      medianDeg: median(errors),
-      maxDeg: Math.max(...errors),
-      near: near.length,
-      nearMedianDeg: near.length ? median(near) : null,
+      maxDeg: Math.max(...measures.map((x) => x.deg)),
+      ...summary(measures),
     });
   }
 
@@ -160,12 +285,21 @@ export async function probe(
     models,
     rig,
     waveRequests.map((w) => w.request),
-    { poses: false },
   );
-  const waves = waveOut.map((p, k) => {
-    const s = waveSwings(p.positions, waveRequests[k].arm);
+  const waves = waveOut.map((p, k): WaveProbe => {
     const { style, arm, exaggeration } = waveRequests[k];
-    return { style, arm, exaggeration, reversals: s.reversals, amplitudeDeg: s.amplitudeDeg };
+    const s = waveSwings(p.positions, arm);
+    const head = headSequence(rig, p.poses);
+    return {
+      style,
+      arm,
+      exaggeration,
+      reversals: s.reversals,
+      amplitudeDeg: s.amplitudeDeg,
+      wristTravelCm: 100 * wristTravelM(p.positions, arm),
+      faceClearanceCm: 100 * faceClearanceM(p.positions, p.tips, head, arm),
+      handHeadPenetrationCm: 100 * handHeadPenetrationM(p.positions, p.tips, head),
+    };
   });
 
   const durations: DurationProbe[] = [];
@@ -198,17 +332,5 @@ export async function probe(
       });
     }
 
-  const near = all.filter((e) => e.near).map((e) => e.deg);
-  return {
-    seed,
-    pointing,
-    pointingAll: {
-      targets: all.length,
-      medianDeg: median(all.map((e) => e.deg)),
-      near: near.length,
-      nearMedianDeg: near.length ? median(near) : null,
-    },
-    waves,
-    durations,
-  };
+  return { seed, pointing, pointingAll: summary(all), waves, durations };
 }

@@ -4,6 +4,7 @@ shuffled draw, the augmentations (re-aim, restart, resample), the environment, t
 loss terms on the poses FK reaches, the Beta centred on the start pose, and the averaged
 weights that evaluation and export use."""
 
+import math
 from collections import Counter
 from dataclasses import replace
 
@@ -26,7 +27,7 @@ from rlanimate.losses import pose_terms
 from rlanimate.mirror import Mirror, mirror_map
 from rlanimate.models import Agent, BehaviourState
 from rlanimate.practice import Practice
-from rlanimate.reaim import draw_target, reaimed
+from rlanimate.reaim import draw_target, inside_body, reaimed
 from rlanimate.rig import load_rig
 
 RIG = load_rig()
@@ -177,8 +178,18 @@ def test_reaimed_clip_points_its_visible_finger_at_near_and_far_targets(procedur
     for arm in ("left", "right"):
         from rlanimate.objective import shoulder_rest_position
 
-        d = [float((draw_target(RIG, arm, g) - shoulder_rest_position(RIG, arm)).norm()) for _ in range(200)]
-        assert 0.4 <= min(d) and max(d) <= 3.0 and sum(x < 0.7 for x in d) > 10
+        s = shoulder_rest_position(RIG, arm)
+        targets = [draw_target(RIG, arm, g) for _ in range(300)]
+        d = [float((p - s).norm()) for p in targets]
+        assert 0.3 <= min(d) and max(d) <= 3.0 and sum(x < 0.7 for x in d) > 60
+        # Across the body as well as to the arm's own side (+x is the character's left), never
+        # inside the body, up to 75 degrees up and 60 down.
+        own = 1.0 if arm == "left" else -1.0
+        across = [float(own * (p - s)[0]) < 0 for p in targets]
+        assert 30 < sum(across) < 150
+        assert not any(inside_body(RIG, p) for p in targets)
+        up = [math.degrees(math.asin(float((p - s)[1]) / float((p - s).norm()))) for p in targets]
+        assert -60.01 <= min(up) < -45 and 60 < max(up) <= 75.01
     # A near target: the elbow bends so the fingertip stops short of it and the finger aims.
     from rlanimate.objective import shoulder_rest_position
 

@@ -1,5 +1,5 @@
 /** The pool's fixed-timestep clock: agents step at 30 Hz whatever the display rate, and displays interpolate. */
-import { describe, expect, it } from 'vitest';
+import { describe, expect, it, vi } from 'vitest';
 import { SeededRandom } from '../../src/data/random.ts';
 import { StepClock } from '../../src/agent/stepClock.ts';
 import { canonicalRig as rig } from '../../src/rig/index.ts';
@@ -85,12 +85,29 @@ describe('AgentPool.update', () => {
     expect(Array.from(agent.displayPose)).toEqual(Array.from(agent.pose));
   });
 
-  it('refuses a time that is not seconds >= 0', async () => {
+  it('takes a zero, negative or non-finite time as 0 in a render loop, warning once', async () => {
     const pool = await loadTiny();
-    expect(() => pool.update(Number.NaN)).toThrow(
-      'the time since the last update must be seconds >= 0, not NaN',
-    );
-    expect(() => pool.update(-0.1)).toThrow('not -0.1');
+    const warn = vi.spyOn(console, 'warn').mockImplementation(() => {});
+    try {
+      expect(await pool.update(-0.0029)).toBe(0);
+      expect(await pool.update(0)).toBe(0);
+      expect(await pool.update(Number.NaN)).toBe(0);
+      expect(await pool.update(Number.POSITIVE_INFINITY)).toBe(0);
+      expect(warn).toHaveBeenCalledTimes(1);
+      expect(String(warn.mock.calls[0][0])).toContain('NaN was taken as 0');
+      // Time still counts after them.
+      expect(await pool.update(STEP * 2.01)).toBe(2);
+    } finally {
+      warn.mockRestore();
+    }
+  });
+
+  it('counts the steps a huge stall drops as a finite number', async () => {
+    const pool = await loadTiny();
+    expect(await pool.update(Number.MAX_VALUE)).toBe(8);
+    expect(Number.isFinite(pool.droppedSteps)).toBe(true);
+    expect(pool.droppedSteps).toBeGreaterThan(1e9);
+    expect(await pool.update(STEP * 1.01)).toBe(1);
   });
 });
 
