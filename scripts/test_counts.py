@@ -1,8 +1,26 @@
 """Prints the pass/fail/skip counts of each JUnit XML report and their total, and each skipped test
-with the reason its report gives (the tests also print why they skip as they start)."""
+with the reason its report gives (the tests also print why they skip as they start). Vitest's
+report gives no skip message, so a test skipped by tests/support/skips.ts carries its reason in
+its name, or in a parent suite's name (the testcase's name joins them with ' > '), as
+'NAME (skipped: REASON)'; the reason is taken from there, the innermost where there are several."""
 
 import sys
 import xml.etree.ElementTree as ET
+
+MARK = "(skipped: "
+
+
+def reason_in_name(name: str) -> str:
+    """The REASON of the last '(skipped: REASON)' in `name`, up to its matching parenthesis, or ''."""
+    start = name.rfind(MARK)
+    if start < 0:
+        return ""
+    depth = 1
+    for i in range(start + len(MARK), len(name)):
+        depth += {"(": 1, ")": -1}.get(name[i], 0)
+        if depth == 0:
+            return name[start + len(MARK) : i].strip()
+    return name[start + len(MARK) :].strip()  # unbalanced: the rest of the name
 
 
 def skips(root: ET.Element) -> list[str]:
@@ -10,7 +28,11 @@ def skips(root: ET.Element) -> list[str]:
     for case in root.iter("testcase"):
         skipped = case.find("skipped")
         if skipped is not None:
-            reason = (skipped.get("message") or skipped.text or "").strip() or "no reason in the report"
+            reason = (
+                (skipped.get("message") or skipped.text or "").strip()
+                or reason_in_name(case.get("name", ""))
+                or "no reason in the report"
+            )
             out.append(f"  skipped: {case.get('classname', '')} > {case.get('name', '')}: {reason}")
     return out
 

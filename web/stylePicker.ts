@@ -22,12 +22,12 @@ export class StylePicker {
 
   /** Lists the styles of this picker's type; `clips` gives the training clips behind each. */
   fill(
-    styles: readonly { name: string; type: GestureType }[],
+    styles: readonly { name: string; type: GestureType; label?: string }[],
     defaultName: string | undefined,
     clips: ReadonlyMap<string, number> = new Map(),
   ): void {
     this.select.replaceChildren();
-    for (const s of styles) if (s.type === this.type) this.add(s.name, clips.get(s.name));
+    for (const s of styles) if (s.type === this.type) this.add(s.name, clips.get(s.name), s.label);
     if (defaultName) this.select.value = defaultName;
     this.select.disabled = this.select.options.length === 0;
   }
@@ -44,10 +44,11 @@ export class StylePicker {
     return this.select.value || undefined;
   }
 
-  private add(name: string, clips?: number): void {
+  private add(name: string, clips?: number, label?: string): void {
     const option = document.createElement('option');
     option.value = name;
-    option.textContent = readableStyle(name);
+    // The label says what the style looks like; the Mixamo animation stays beside it.
+    option.textContent = label && label !== name ? label : readableStyle(name);
     option.title = clips === undefined ? name : `${name}: ${clips} training clips`;
     this.select.append(option);
   }

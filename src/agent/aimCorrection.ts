@@ -17,6 +17,7 @@ import type { Arm } from '../rig/objective.ts';
 import { applyFraction } from '../rig/pose.ts';
 import { inv, mul, normalize } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
+import { handShapeWeight } from './handShape.ts';
 
 export const AIM_FULL_DEG = 15;
 export const AIM_NONE_DEG = 60;
@@ -24,6 +25,19 @@ export const AIM_NONE_DEG = 60;
 export const FINGER_RAY: AimRay = ['HandIndex1', 'HandIndex4'];
 
 const smoothstep = (x: number) => (x <= 0 ? 0 : x >= 1 ? 1 : x * x * (3 - 2 * x));
+
+/**
+ * The correction's weight at a frame: the fade by the finger's error (none past AIM_NONE_DEG,
+ * full within AIM_FULL_DEG) times the gesture's progress ramp (the hand shape's, in over the
+ * first quarter and out over the last), so that it blends in over the reach and out over the
+ * release, never within one step.
+ */
+export function aimWeight(errorDeg: number, progress: number): number {
+  return (
+    smoothstep((AIM_NONE_DEG - errorDeg) / (AIM_NONE_DEG - AIM_FULL_DEG)) *
+    handShapeWeight(progress)
+  );
+}
 
 export class AimCorrector {
   private readonly aimed: Float64Array;
@@ -56,11 +70,12 @@ export class AimCorrector {
     return (Math.acos(Math.min(1, Math.max(-1, cos))) * 180) / Math.PI;
   }
 
-  /** Corrects `pose` in place; returns the weight applied (0 = untouched, 1 = fully aimed). */
-  apply(pose: Float64Array, arm: Arm, target: ArrayLike<number>): number {
-    const weight = smoothstep(
-      (AIM_NONE_DEG - this.errorDeg(pose, arm, target)) / (AIM_NONE_DEG - AIM_FULL_DEG),
-    );
+  /**
+   * Corrects `pose` in place at the gesture's progress t/N; returns the weight applied (0 =
+   * untouched, 1 = fully aimed).
+   */
+  apply(pose: Float64Array, arm: Arm, target: ArrayLike<number>, progress: number): number {
+    const weight = aimWeight(this.errorDeg(pose, arm, target), progress);
     if (weight === 0) return 0;
     const joint = this.rig.pointingArm[arm];
     this.aimed.set(pose);

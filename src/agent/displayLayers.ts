@@ -58,6 +58,6 @@ export class DisplayLayers {
     const target = gesture.type === 'point' ? gesture.target : null;
     this.gaze.apply(out, fkRig(this.rig, out, this.fk), target, handShapeWeight(progress));
     if (this.handShapes) applyHandShape(this.handShapes, gesture.type, gesture.arm, progress, out);
-    if (this.aim && target) this.aim.apply(out, gesture.arm, target);
+    if (this.aim && target) this.aim.apply(out, gesture.arm, target, progress);
   }
 }

@@ -173,7 +173,9 @@ function checkTraining(training: unknown): void {
   for (const type of ['point', 'wave'] as const) {
     const n = mean[type];
     if (n !== undefined && !(typeof n === 'number' && Number.isFinite(n) && n >= 2 && n <= 3000))
-      fail(`training.meanFrames.${type} must be a number of frames from 2 to 3000, not ${JSON.stringify(n)}`);
+      fail(
+        `training.meanFrames.${type} must be a number of frames from 2 to 3000, not ${JSON.stringify(n)}`,
+      );
   }
 }
 
@@ -245,6 +247,14 @@ function checkStyles(m: AgentManifest): void {
     if (problem) fail(`styles[${k}] ${problem}`);
     if (types.has(style.name)) fail(`styles[${k}]: the name '${style.name}' is used twice`);
     types.set(style.name, style.type);
+    if (style.label !== undefined && typeof style.label !== 'string')
+      fail(`styles[${k}].label must be a string`);
+  });
+  m.styles.forEach((style, k) => {
+    const to = style.shownAs?.style;
+    if (style.shownAs === undefined) return;
+    if (types.get(to!) !== style.type || m.styles.some((o) => o.name === to && o.shownAs))
+      fail(`styles[${k}].shownAs names '${to}', which is not a listed ${style.type} style`);
   });
   const defaults = m.defaultStyles;
   if (!defaults || typeof defaults !== 'object') fail('defaultStyles is missing');

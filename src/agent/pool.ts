@@ -17,7 +17,7 @@ import { restPoseOf, startAction } from './startPose.ts';
 import { BatchWriter, type StepOutput } from './stepBatch.ts';
 import { LocalEngine, StepCore, type StepEngine } from './stepCore.ts';
 import { StepClock } from './stepClock.ts';
-import { StyleTable, type GestureType, type StyleEntry } from './styles.ts';
+import { StyleTable, type StyleEntry, type StyleListing } from './styles.ts';
 import { loadWorkerEngine } from './workerEngine.ts';
 
 export type { GestureEnd, PointOptions, WaveOptions } from './gestureAgent.ts';
@@ -133,8 +133,11 @@ export class AgentPool implements AgentHost {
     return this.localModels;
   }
 
-  /** Every style a gesture can name: agent.json's, then those added. */
-  get styles(): { name: string; type: GestureType }[] {
+  /**
+   * The styles to offer: agent.json's (less those that move like another; a gesture may still
+   * name them), then those added; each with its label.
+   */
+  get styles(): StyleListing[] {
     return this.styleTable.list();
   }
 

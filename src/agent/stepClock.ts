@@ -29,7 +29,10 @@ export class StepClock {
     this.elapsed += seconds;
     // A hair of slack so that, say, two 1/60 s deltas make one 1/30 s step despite rounding.
     // Counts stay exact integers: a stall of any length owes at most MAX_SAFE_INTEGER steps.
-    const steps = Math.min(Math.floor(this.elapsed / this.stepSeconds + 1e-9), Number.MAX_SAFE_INTEGER);
+    const steps = Math.min(
+      Math.floor(this.elapsed / this.stepSeconds + 1e-9),
+      Number.MAX_SAFE_INTEGER,
+    );
     this.elapsed =
       steps === Number.MAX_SAFE_INTEGER ? 0 : Math.max(0, this.elapsed - steps * this.stepSeconds);
     this.owed += steps;

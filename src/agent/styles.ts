@@ -10,6 +10,20 @@ export interface StyleEntry {
   name: string;
   type: GestureType;
   vector: ArrayLike<number>;
+  /** What the style looks like, for a person to read (agent.json's, from the export). */
+  label?: string;
+  /**
+   * A style that moves like another (agent.json's `shownAs`): a gesture may still name it, but
+   * the list of styles offers the other.
+   */
+  shownAs?: { style: string; distanceCm: number };
+}
+
+/** A style as the list offers it: its name, its gesture and what it looks like. */
+export interface StyleListing {
+  name: string;
+  type: GestureType;
+  label: string;
 }
 
 /** Checks one style: a name, a gesture type and `size` finite numbers. Returns the problem or null. */
@@ -31,7 +45,10 @@ export function styleProblem(entry: unknown, size: number): string | null {
 }
 
 export class StyleTable {
-  private readonly byName = new Map<string, { type: GestureType; vector: Float32Array }>();
+  private readonly byName = new Map<
+    string,
+    { type: GestureType; vector: Float32Array; label: string; listed: boolean }
+  >();
 
   constructor(
     /** Numbers per vector (sizes.style). */
@@ -48,12 +65,27 @@ export class StyleTable {
     if (problem) throw new Error(`style ${problem}`);
     if (this.byName.has(entry.name))
       throw new Error(`a style named '${entry.name}' exists already`);
-    this.byName.set(entry.name, { type: entry.type, vector: Float32Array.from(entry.vector) });
+    this.byName.set(entry.name, {
+      type: entry.type,
+      vector: Float32Array.from(entry.vector),
+      label: typeof entry.label === 'string' && entry.label ? entry.label : entry.name,
+      listed: entry.shownAs === undefined,
+    });
   }
 
-  /** Every style's name and type, in the order they were added. */
-  list(): { name: string; type: GestureType }[] {
-    return Array.from(this.byName, ([name, s]) => ({ name, type: s.type }));
+  /**
+   * The styles to offer, in the order they were added: every one but those that move like
+   * another (`shownAs`), each with its label.
+   */
+  list(): StyleListing[] {
+    return Array.from(this.byName)
+      .filter(([, s]) => s.listed)
+      .map(([name, s]) => ({ name, type: s.type, label: s.label }));
+  }
+
+  /** Every style's name, listed or not. */
+  names(): string[] {
+    return [...this.byName.keys()];
   }
 
   /** The vector of the named style (the type's default when `name` is undefined), checked against the gesture's type. */
@@ -64,8 +96,8 @@ export class StyleTable {
     const s = this.byName.get(chosen);
     if (!s)
       throw new Error(
-        `unknown style '${chosen}'; the styles are ${this.list()
-          .map((e) => `${e.name} (${e.type})`)
+        `unknown style '${chosen}'; the styles are ${Array.from(this.byName)
+          .map(([n, e]) => `${n} (${e.type})`)
           .join(', ')}`,
       );
     if (s.type !== type)

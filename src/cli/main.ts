@@ -96,11 +96,15 @@ export async function run(
     out.write(result + '\n');
     return 0;
   } catch (e) {
-    const line = (text: string) => err.write(`rlanimate ${name}: ${text.replace(/\s*\n\s*/g, ' ')}\n`);
+    const line = (text: string) =>
+      err.write(`rlanimate ${name}: ${text.replace(/\s*\n\s*/g, ' ')}\n`);
     if (debug) err.write(`${(e as Error)?.stack ?? String(e)}\n`);
     // parseArgs reports unknown or malformed options with ERR_PARSE_ARGS_* codes.
     const code = (e as NodeJS.ErrnoException)?.code ?? '';
-    if (e instanceof UsageError || (typeof code === 'string' && code.startsWith('ERR_PARSE_ARGS'))) {
+    if (
+      e instanceof UsageError ||
+      (typeof code === 'string' && code.startsWith('ERR_PARSE_ARGS'))
+    ) {
       line((e as Error).message);
       return 2;
     }

@@ -55,7 +55,7 @@ function table(r: ProbeResult): string {
   );
   lines.push(
     '',
-    'waves: swings (reversals of at least 8 degrees), their mean amplitude, the wrist\'s side-to-side travel and the hand\'s least gap to the head',
+    "waves: swings (reversals of at least 8 degrees), their mean amplitude, the wrist's side-to-side travel and the hand's least gap to the head",
   );
   for (const w of r.waves)
     lines.push(

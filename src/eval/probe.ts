@@ -14,7 +14,6 @@
 import { portrayBatch, type PortrayalRequest } from '../agent/batchPortrayer.ts';
 import { defaultFrames } from '../agent/manifest.ts';
 import type { AgentModels } from '../agent/sessions.ts';
-import { drawTarget } from '../data/procedural/generate.ts';
 import { SeededRandom } from '../data/random.ts';
 import {
   faceClearanceM,

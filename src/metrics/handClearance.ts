@@ -47,7 +47,11 @@ export function handHeadGapM(
 }
 
 /** How deep (metres) either hand goes into the head at worst: max(0, -min gap). */
-export function handHeadPenetrationM(x: PositionSequence, tips: TipSequence, head: HeadSequence): number {
+export function handHeadPenetrationM(
+  x: PositionSequence,
+  tips: TipSequence,
+  head: HeadSequence,
+): number {
   checkFrames(x, tips, 'tips');
   checkFrames(x, head, 'head');
   let worst = 0;
@@ -80,7 +84,9 @@ export function holdFrames(x: PositionSequence, arm: 'left' | 'right'): [number,
   checkArm(arm);
   const o = (SIDE[arm] + INDEX) * 3;
   const first = at(x.data, o);
-  const reach = Array.from({ length: x.frames }, (_, t) => dist(at(x.data, t * FRAME_SIZE + o), first));
+  const reach = Array.from({ length: x.frames }, (_, t) =>
+    dist(at(x.data, t * FRAME_SIZE + o), first),
+  );
   const most = Math.max(...reach);
   let best: [number, number] = [0, 0];
   for (let t = 0, run = -1; t <= x.frames; t++) {

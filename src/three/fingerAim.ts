@@ -6,13 +6,13 @@
  * otherwise). After the binding has posed it, this turns the pointing upper arm so that the
  * character's finger (Index1 to Index4, Index3 where it has no Index4) misses the target as the
  * canonical finger does: onto it at the hold, where the canonical finger is on it. The turn is
- * weighted by the correction's fade (AIM_FULL_DEG to AIM_NONE_DEG of the canonical finger's error
- * in the pose shown) times the agent's share of the pose, so a frame the correction leaves alone
+ * weighted by the correction's weight (aimWeight: its fade by the canonical finger's error in the
+ * pose shown, and the gesture's progress ramp) times the agent's share of the pose, so a frame the correction leaves alone
  * is left alone here too. A display layer: the agent's poses and what the models see are
  * untouched. Allocates nothing.
  */
 import { Quaternion, Vector3, type Object3D } from 'three';
-import { AIM_FULL_DEG, AIM_NONE_DEG } from '../agent/aimCorrection.ts';
+import { aimWeight } from '../agent/aimCorrection.ts';
 import { createPoseBuffers, fkRig, type PoseBuffers } from '../rig/fk.ts';
 import type { Arm, Gesture } from '../rig/objective.ts';
 import type { MixamoBinding } from './MixamoBinding.ts';
@@ -48,6 +48,7 @@ export class FingerAim {
   private readonly world = new Quaternion();
   private readonly start = new Quaternion();
   private share = 0;
+  private progress = 0;
   private heading = 0;
   private weight = 0;
 
@@ -83,11 +84,18 @@ export class FingerAim {
    * `heading`, as a Gesture's is) that `pose` (the agent's displayPose) shows at `share` of the
    * character's pose. Returns the weight the turn was applied at (0: nothing changed).
    */
-  apply(pose: Float64Array, gesture: Gesture, heading: number, share: number): number {
+  apply(
+    pose: Float64Array,
+    gesture: Gesture,
+    heading: number,
+    share: number,
+    progress: number,
+  ): number {
     if (gesture.type !== 'point' || !(share > 0)) return 0;
     const arm = this.arms[gesture.arm];
     if (!arm) return 0;
     this.share = share;
+    this.progress = progress;
     this.heading = heading;
     this.measureMiss(arm, pose, gesture.target);
     if (this.weight === 0) return 0;
@@ -118,8 +126,7 @@ export class FingerAim {
     to.normalize();
     const cos = Math.min(1, Math.max(-1, from.x * to.x + from.y * to.y + from.z * to.z));
     const errorDeg = (Math.acos(cos) * 180) / Math.PI;
-    const x = (AIM_NONE_DEG - errorDeg) / (AIM_NONE_DEG - AIM_FULL_DEG);
-    this.weight = this.share * (x <= 0 ? 0 : x >= 1 ? 1 : x * x * (3 - 2 * x));
+    this.weight = this.share * aimWeight(errorDeg, this.progress);
     if (this.weight === 0) return;
     this.binding.root.getWorldQuaternion(this.root);
     this.miss.setFromUnitVectors(from, to).premultiply(this.root);

@@ -132,7 +132,7 @@ export class GestureLayer {
     const a = this.agent.active;
     // While a point turns to its target the character faces between headings, away from it.
     if (this.fingerAim && a && a.turned >= a.turnFrames)
-      this.fingerAim.apply(this.agent.displayPose, a.gesture, a.heading ?? 0, w);
+      this.fingerAim.apply(this.agent.displayPose, a.gesture, a.heading ?? 0, w, a.t / a.frames);
   }
 
   /**

@@ -6,11 +6,7 @@
 import { describe, expect, it } from 'vitest';
 import { cli } from '../support/cliRun.ts';
 import { browserMissing } from '../support/chromium.ts';
-
-const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
-const missing = browserMissing();
-const skip = missing !== null && !mustRun;
-if (skip) console.warn(`skipping bench --browser: ${missing}`);
+import { itNeeding } from '../support/skips.ts';
 
 const bench = (...args: string[]) => cli('bench', ...args);
 
@@ -30,7 +26,8 @@ describe('rlanimate bench --browser', () => {
     }
   });
 
-  it.skipIf(skip)(
+  itNeeding(
+    browserMissing(),
     'prints step latency and per-frame costs for each pool size and mode, and the demo page load',
     async () => {
       const started = performance.now();

@@ -5,8 +5,9 @@
  */
 import type { Browser, Page } from 'playwright-core';
 import type { PreviewServer } from 'vite';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { DemoSession, shippedManifest, skipDemo, skipReason } from './demoPage.ts';
+import { afterAll, beforeAll, expect, it } from 'vitest';
+import { describeNeeding } from '../support/skips.ts';
+import { DemoSession, demoMissing, shippedManifest } from './demoPage.ts';
 import {
   IDLE_SPEED,
   distance,
@@ -19,9 +20,7 @@ import {
   type ProbedFrame,
 } from './demoProbe.ts';
 
-if (skipDemo) console.warn(`skipping browser tests: ${skipReason}`);
-
-describe.skipIf(skipDemo)('demo in Chromium', () => {
+describeNeeding(demoMissing, 'demo in Chromium', () => {
   let server: PreviewServer;
   let browser: Browser;
   let page: Page;

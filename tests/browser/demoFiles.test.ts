@@ -7,18 +7,17 @@
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { afterAll, beforeAll, expect, it } from 'vitest';
 import { median } from '../../src/eval/summary.ts';
 import { repoRoot } from '../support/helpers.ts';
-import { mixamo } from '../support/mixamoData.ts';
+import { describeNeeding, itNeeding } from '../support/skips.ts';
 import {
   DemoSession,
+  clipsMissing,
+  demoMissing,
   idleClip,
-  noShared,
   pointClip,
   shippedManifest,
-  skipDemo,
-  skipReason,
   xbot,
 } from './demoPage.ts';
 import { angleDeg, first, largestMove, startJump, sub, tPosed, type P3 } from './demoProbe.ts';
@@ -32,10 +31,7 @@ const XBOT_TARGETS: P3[] = [
   [1.5, 1.7, 2.5],
 ];
 
-if (skipDemo) console.warn(`skipping browser tests: ${skipReason}`);
-else if (noShared) console.warn(`skipping the demo's tests of Mixamo files: ${mixamo} not found`);
-
-describe.skipIf(skipDemo)('demo in Chromium', () => {
+describeNeeding(demoMissing, 'demo in Chromium', () => {
   let page: Page;
   const demo = new DemoSession();
   const { errors, frames, framesSince, currentFrame, statusText, screenOf, waitIdle, waitResult } =
@@ -49,7 +45,8 @@ describe.skipIf(skipDemo)('demo in Chromium', () => {
 
   afterAll(() => demo.close());
 
-  it.skipIf(noShared)(
+  itNeeding(
+    clipsMissing,
     'plays a Mixamo idle clip, and gestures start from its pose',
     async () => {
       await page.setInputFiles('#idle-file', idleClip);
@@ -107,7 +104,8 @@ describe.skipIf(skipDemo)('demo in Chromium', () => {
     120_000,
   );
 
-  it.skipIf(noShared)(
+  itNeeding(
+    clipsMissing,
     "imports a Mixamo pointing clip's style, shows the fit, and a click points in it",
     async () => {
       await page.setInputFiles('#motion-file', pointClip);
@@ -191,7 +189,8 @@ describe.skipIf(skipDemo)('demo in Chromium', () => {
     expect(after).toEqual({ label, models: 1 });
   });
 
-  it.skipIf(noShared)(
+  itNeeding(
+    clipsMissing,
     'on a loaded X Bot the finger points within 3 degrees (median) on its own bones, and the panel shows that error',
     async () => {
       await page.setInputFiles('#character-file', xbot);
@@ -258,7 +257,7 @@ describe.skipIf(skipDemo)('demo in Chromium', () => {
   );
 });
 
-describe.skipIf(skipDemo)('the demo at full resolution in Chromium', () => {
+describeNeeding(demoMissing, 'the demo at full resolution in Chromium', () => {
   let page: Page;
   const demo = new DemoSession();
   const { screenOf, waitIdle, waitResult } = demo;

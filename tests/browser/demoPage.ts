@@ -8,22 +8,14 @@ import { join } from 'node:path';
 import type { Browser, Page } from 'playwright-core';
 import type { PreviewServer } from 'vite';
 import { repoRoot } from '../support/helpers.ts';
-import { haveShared, mixamo, requireShared } from '../support/mixamoData.ts';
-import {
-  CHROMIUM,
-  browserMissing,
-  closePreview,
-  launchChromium,
-  previewDemo,
-} from '../support/chromium.ts';
+import { clipsMissing, mixamo } from '../support/mixamoData.ts';
+import { browserMissing, closePreview, launchChromium, previewDemo } from '../support/chromium.ts';
 import { PROBED, installProbe, type ProbedFrame } from './demoProbe.ts';
 
-const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
-/** Chromium or the demo's build is missing, and CI does not require the tests. */
-export const skipDemo = browserMissing() !== null && !mustRun;
-/** ../shared/mixamo is missing, and nothing requires it. */
-export const noShared = !haveShared && !requireShared;
-export const skipReason = `needs ${CHROMIUM} and a built demo (npx vite build)`;
+/** Why the demo's browser tests skip here (Chromium or the demo's build is missing), or null. */
+export const demoMissing = browserMissing();
+/** Why the demo's tests of Mixamo files skip here, or null. */
+export { clipsMissing };
 
 export const pointClip = join(mixamo, 'point', 'pointing-b3654212.fbx');
 export const idleClip = join(mixamo, 'idle', 'idle-4fd14041.fbx');

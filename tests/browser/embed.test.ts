@@ -5,17 +5,13 @@
  */
 import type { Browser, Page } from 'playwright-core';
 import type { PreviewServer } from 'vite';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { afterAll, beforeAll, expect, it } from 'vitest';
 import { browserMissing, closePreview, launchChromium, previewDemo } from '../support/chromium.ts';
-
-const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
-const missing = browserMissing();
-const skip = missing !== null && !mustRun;
-if (skip) console.warn(`skipping the embedding page's tests: ${missing}`);
+import { describeNeeding } from '../support/skips.ts';
 
 type P3 = [number, number, number];
 
-describe.skipIf(skip)('the embedding page', () => {
+describeNeeding(browserMissing(), 'the embedding page', () => {
   let server: PreviewServer;
   let browser: Browser;
   let page: Page;

@@ -7,10 +7,9 @@
  * there the gesture lasts longer, by the dropped steps.
  */
 import type { CDPSession, Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { DemoSession, skipDemo, skipReason } from './demoPage.ts';
-
-if (skipDemo) console.warn(`skipping browser tests: ${skipReason}`);
+import { afterAll, beforeAll, expect, it } from 'vitest';
+import { describeNeeding } from '../support/skips.ts';
+import { DemoSession, demoMissing } from './demoPage.ts';
 
 /** The pool's default cap on steps per update (PoolOptions.maxStepsPerUpdate). */
 const CAP = 8;
@@ -70,7 +69,7 @@ function timeGesture(page: Page): Promise<Timed> {
   );
 }
 
-describe.skipIf(skipDemo)('gesture timing at any frame rate, in Chromium', () => {
+describeNeeding(demoMissing, 'gesture timing at any frame rate, in Chromium', () => {
   const demo = new DemoSession();
   let cdp: CDPSession;
   const results: { label: string; t: Timed }[] = [];

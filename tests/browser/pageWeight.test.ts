@@ -7,10 +7,11 @@
 import { gzipSync } from 'node:zlib';
 import type { Browser, Page } from 'playwright-core';
 import type { PreviewServer } from 'vite';
-import { afterAll, describe, expect, it } from 'vitest';
+import { afterAll, describe, expect } from 'vitest';
 import { browserMissing, closePreview, launchChromium, previewDemo } from '../support/chromium.ts';
+import { itNeeding } from '../support/skips.ts';
 
-const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
+const missingBrowser = browserMissing();
 /** The page's budget until ready, gzipped. */
 const MAX_GZIPPED = 5e6;
 /** Room in the protocol's buffers for every body the page loads (Chromium evicts beyond it). */
@@ -68,33 +69,36 @@ describe('the demo page', () => {
     await closePreview(server);
   });
 
-  it('loads until ready in at most 5 MB gzipped: the plain wasm runtime and step.onnx alone', async (ctx) => {
-    const missing = browserMissing();
-    if (missing && !mustRun) ctx.skip(`the page's weight is measured in Chromium: ${missing}`);
-    server = await previewDemo();
-    browser = await launchChromium();
-    const page = await browser.newPage({ viewport: { width: 1100, height: 700 } });
-    const transfers = await recordTransfers(page);
-    await page.goto(server.resolvedUrls!.local[0]);
-    await page.waitForFunction(() => (window as any).rlanimateDemo?.phase !== 'loading', null, {
-      timeout: 90_000,
-    });
-    expect(await page.evaluate(() => (window as any).rlanimateDemo.phase)).toBe('ready');
-    const files = (await Promise.all([...transfers])).filter((t): t is Transfer => t !== null);
-    const raw = files.reduce((s, t) => s + t.raw, 0);
-    const gzipped = files.reduce((s, t) => s + t.gzipped, 0);
-    const wire = files.reduce((s, t) => s + t.wire, 0);
-    for (const t of [...files].sort((a, b) => b.raw - a.raw))
-      console.log(`${mb(t.raw).padStart(9)} raw ${mb(t.gzipped).padStart(9)} gzipped  ${t.file}`);
-    console.log(
-      `the demo until ready: ${files.length} responses, ${mb(raw)} raw, ${mb(gzipped)} gzipped (${mb(wire)} over the preview server's wire)`,
-    );
-    const named = (pattern: RegExp) =>
-      files.map((t) => t.file.split('/').pop()!).filter((f) => pattern.test(f));
-    expect(named(/\.onnx$/)).toEqual(['step.onnx']);
-    const wasm = named(/\.wasm$/);
-    expect(wasm).toHaveLength(1);
-    expect(wasm[0]).toMatch(/^ort-wasm-simd-threaded-[\w-]+\.wasm$/); // not the .jsep (WebGPU) build
-    expect(gzipped).toBeLessThanOrEqual(MAX_GZIPPED);
-  }, 120_000);
+  itNeeding(
+    missingBrowser && `the page's weight is measured in Chromium: ${missingBrowser}`,
+    'loads until ready in at most 5 MB gzipped: the plain wasm runtime and step.onnx alone',
+    async () => {
+      server = await previewDemo();
+      browser = await launchChromium();
+      const page = await browser.newPage({ viewport: { width: 1100, height: 700 } });
+      const transfers = await recordTransfers(page);
+      await page.goto(server.resolvedUrls!.local[0]);
+      await page.waitForFunction(() => (window as any).rlanimateDemo?.phase !== 'loading', null, {
+        timeout: 90_000,
+      });
+      expect(await page.evaluate(() => (window as any).rlanimateDemo.phase)).toBe('ready');
+      const files = (await Promise.all([...transfers])).filter((t): t is Transfer => t !== null);
+      const raw = files.reduce((s, t) => s + t.raw, 0);
+      const gzipped = files.reduce((s, t) => s + t.gzipped, 0);
+      const wire = files.reduce((s, t) => s + t.wire, 0);
+      for (const t of [...files].sort((a, b) => b.raw - a.raw))
+        console.log(`${mb(t.raw).padStart(9)} raw ${mb(t.gzipped).padStart(9)} gzipped  ${t.file}`);
+      console.log(
+        `the demo until ready: ${files.length} responses, ${mb(raw)} raw, ${mb(gzipped)} gzipped (${mb(wire)} over the preview server's wire)`,
+      );
+      const named = (pattern: RegExp) =>
+        files.map((t) => t.file.split('/').pop()!).filter((f) => pattern.test(f));
+      expect(named(/\.onnx$/)).toEqual(['step.onnx']);
+      const wasm = named(/\.wasm$/);
+      expect(wasm).toHaveLength(1);
+      expect(wasm[0]).toMatch(/^ort-wasm-simd-threaded-[\w-]+\.wasm$/); // not the .jsep (WebGPU) build
+      expect(gzipped).toBeLessThanOrEqual(MAX_GZIPPED);
+    },
+    120_000,
+  );
 });

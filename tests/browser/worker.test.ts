@@ -8,17 +8,13 @@
 import { join } from 'node:path';
 import type { Browser, Page } from 'playwright-core';
 import { preview, type PreviewServer } from 'vite';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { afterAll, beforeAll, expect, it } from 'vitest';
 import { repoRoot } from '../support/helpers.ts';
 import { browserMissing, closePreview, launchChromium } from '../support/chromium.ts';
+import { describeNeeding } from '../support/skips.ts';
 import { CROSS_ORIGIN_ISOLATED } from '../../src/bench/browserPage.ts';
 
-const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
-const missing = browserMissing();
-const skip = missing !== null && !mustRun;
-if (skip) console.warn(`skipping the worker's browser tests: ${missing}`);
-
-describe.skipIf(skip)('a pool with its models in a Web Worker (Chromium)', () => {
+describeNeeding(browserMissing(), 'a pool with its models in a Web Worker (Chromium)', () => {
   let server: PreviewServer;
   let browser: Browser;
   let page: Page;

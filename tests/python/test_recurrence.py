@@ -90,7 +90,13 @@ def test_burn_in_is_the_stepped_recurrence_from_each_start_pose(run):
         noise = torch.zeros(1, k, TINY.stochastic_size)
         motion = chunk.prefix_motion[i : i + 1, :k]
         _, want = stepped(
-            agent, env, chunk.prefix_objective[i : i + 1, :k], condition[i : i + 1], chunk.start[i : i + 1], noise, motion
+            agent,
+            env,
+            chunk.prefix_objective[i : i + 1, :k],
+            condition[i : i + 1],
+            chunk.start[i : i + 1],
+            noise,
+            motion,
         )
         for got, ref in zip(carry.state, want.state, strict=True):
             torch.testing.assert_close(got[i], ref[0], atol=1e-5, rtol=0)

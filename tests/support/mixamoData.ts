@@ -11,11 +11,20 @@ import { join } from 'node:path';
 import { binary } from './cliRun.ts';
 import { repoRoot } from './helpers.ts';
 
-export const mixamo = join(repoRoot, '..', 'shared', 'mixamo');
+/** The Mixamo clips (docs/data.md): RLANIMATE_MIXAMO_DIR, or ../shared/mixamo beside the checkout. */
+export const mixamo = process.env.RLANIMATE_MIXAMO_DIR || join(repoRoot, '..', 'shared', 'mixamo');
 export const requireShared = process.env.RLANIMATE_REQUIRE_SHARED === '1';
 export const haveShared = existsSync(mixamo);
 /** Run the real-data tests: where the data is, or where CI requires it (they then fail without it). */
 export const realData = haveShared || requireShared;
+const NEEDS_CLIPS =
+  'needs the Mixamo clips: set RLANIMATE_MIXAMO_DIR or put them at ../shared/mixamo';
+/** Why a test that reads `path` among the clips skips here, or null. */
+export function fileMissing(path: string): string | null {
+  return existsSync(path) ? null : `${NEEDS_CLIPS} (${path} not found)`;
+}
+/** Why a real-data test skips here, or null. */
+export const clipsMissing = fileMissing(mixamo);
 
 function codeHash(): string {
   const h = createHash('sha256');
@@ -30,7 +39,7 @@ function codeHash(): string {
 
 /** The folder of `rlanimate dataset --source ../shared/mixamo` (seed 1), built on first use. */
 export function mixamoDataset(): string {
-  if (!haveShared) throw new Error(`RLANIMATE_REQUIRE_SHARED=1 but ${mixamo} is missing`);
+  if (!haveShared) throw new Error(`the Mixamo clips are required but ${mixamo} is missing`);
   const out = join(tmpdir(), `rlanimate-test-mixamo-${codeHash()}`);
   if (existsSync(join(out, 'index.json'))) return out;
   const building = join(mkdtempSync(join(tmpdir(), 'rlanimate-building-')), 'data');

@@ -4,7 +4,7 @@
  */
 import { describe, expect, it } from 'vitest';
 import { AgentPool } from '../../src/agent/index.ts';
-import { AimCorrector } from '../../src/agent/aimCorrection.ts';
+import { AIM_NONE_DEG, AimCorrector, aimWeight } from '../../src/agent/aimCorrection.ts';
 import { canonicalRig as rig, fkRig, pointDirection } from '../../src/rig/index.ts';
 import { mulVec } from '../../src/rig/quat.ts';
 import { editedReader } from './tinyAgent.ts';
@@ -161,12 +161,25 @@ describe('aim correction', () => {
         if (pointDirection(rig, target, 'left')[2] < -0.35) continue; // behind: not pointed at
         const pose = Float64Array.from(shown);
         expect(finger(pose, target).deg).toBeCloseTo(offDeg, 6);
-        expect(corrector.apply(pose, 'left', target)).toBe(1);
+        expect(corrector.apply(pose, 'left', target, 0.5)).toBe(1);
         expect(finger(pose, target).deg).toBeLessThan(1);
         expect(handLineDeg(pose, target)).toBeGreaterThan(5); // it is the finger that is aimed
         checked++;
       }
     expect(checked).toBeGreaterThan(12);
+  });
+
+  it('blends in over the reach and out over the release, never within a step', () => {
+    expect(aimWeight(0, 0)).toBe(0);
+    expect(aimWeight(0, 0.5)).toBe(1);
+    expect(aimWeight(0, 1)).toBe(0);
+    expect(aimWeight(AIM_NONE_DEG, 0.5)).toBe(0);
+    // Over a 60-step gesture with the finger on its target, no step moves the weight by more
+    // than a sixth of its range.
+    let most = 0;
+    for (let t = 1; t <= 60; t++)
+      most = Math.max(most, Math.abs(aimWeight(0, t / 60) - aimWeight(0, (t - 1) / 60)));
+    expect(most).toBeLessThan(1 / 6);
   });
 
   it('the pool shows the corrected finger', async () => {
@@ -178,7 +191,7 @@ describe('aim correction', () => {
     expect(finger(plain, target).deg).toBeLessThan(15);
     expect(finger(aimed, target).deg).toBeLessThan(1);
     const expected = Float64Array.from(plain);
-    expect(new AimCorrector(rig).apply(expected, 'left', target)).toBe(1);
+    expect(new AimCorrector(rig).apply(expected, 'left', target, 0.5)).toBe(1);
     expect(maxDiff(aimed, expected)).toBeLessThan(1e-9);
   });
 });

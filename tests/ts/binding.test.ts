@@ -10,14 +10,12 @@ import { wavePose, drawWavingStyle } from '../../src/data/procedural/waving.ts';
 import { SeededRandom } from '../../src/data/random.ts';
 import { canonicalRig as rig, fkRig } from '../../src/rig/index.ts';
 import { MixamoBinding, canonicalBoneName, createMannequin } from '../../src/three/index.ts';
-import { repoRoot } from '../support/helpers.ts';
+import { clipsMissing, fileMissing, mixamo } from '../support/mixamoData.ts';
+import { describeNeeding } from '../support/skips.ts';
 import { loadTiny } from './tinyAgent.ts';
 
-const shared = join(repoRoot, '..', 'shared', 'mixamo', 'characters');
-const requireShared = process.env.RLANIMATE_REQUIRE_SHARED === '1';
-const haveShared = existsSync(shared);
-if (!haveShared && !requireShared)
-  console.warn(`skipping real-character binding tests: ${shared} not found`);
+const shared = join(mixamo, 'characters');
+const charactersMissing = clipsMissing ?? fileMissing(shared);
 
 const poses = {
   point: pointingApex(rig, [0.9, 0.6, 1.6], drawPointingStyle(new SeededRandom(2))).pose,
@@ -156,7 +154,8 @@ describe('MixamoBinding on the mannequin', () => {
   });
 });
 
-describe.skipIf(!haveShared && !requireShared)(
+describeNeeding(
+  charactersMissing,
   'MixamoBinding on real characters (../shared/mixamo/characters)',
   () => {
     const file = (name: string) => {

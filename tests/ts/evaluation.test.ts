@@ -18,7 +18,8 @@ import { canonicalRig as rig } from '../../src/rig/index.ts';
 import { ahead, named } from './evalClips.ts';
 import { cli } from '../support/cliRun.ts';
 import { repoRoot } from '../support/helpers.ts';
-import { mixamo, mixamoDataset, realData } from '../support/mixamoData.ts';
+import { clipsMissing, mixamoDataset } from '../support/mixamoData.ts';
+import { describeNeeding } from '../support/skips.ts';
 
 /** An agent that holds the clip's first frame, whatever the style; the fit returns a fixed vector. */
 function holdingAgent(takesStyle = true): AgentPortrayer & { asked: number[][] } {
@@ -212,9 +213,7 @@ describe('the agent on the tiny fixture agent', () => {
   }, 60_000);
 });
 
-if (!realData) console.warn(`skipping eval on real clips: ${mixamo} not found`);
-
-describe.skipIf(!realData)('eval on the Mixamo dataset (../shared/mixamo)', () => {
+describeNeeding(clipsMissing, 'eval on the Mixamo dataset (../shared/mixamo)', () => {
   it('--baselines --json gives every portrayal for every test clip, in finite numbers', async () => {
     const data = mixamoDataset();
     const tiny = join(repoRoot, 'tests/fixtures/agent-tiny');

@@ -20,13 +20,11 @@ import { domFreeAsciiFbx, domFreeBinaryFbx } from '../../src/import/fbxDomFree.t
 import { importFile } from '../../src/import/importFile.ts';
 import { loadAnimatedFile } from '../../src/import/loadFile.ts';
 import { canonicalRig as rig } from '../../src/rig/index.ts';
-import { repoRoot } from '../support/helpers.ts';
+import { clipsMissing, fileMissing, mixamo } from '../support/mixamoData.ts';
+import { describeNeeding } from '../support/skips.ts';
 
-const source = join(repoRoot, '..', 'shared', 'mixamo', 'point', 'pointing-b3654212.fbx');
-const requireShared = process.env.RLANIMATE_REQUIRE_SHARED === '1';
-const haveShared = existsSync(source);
-if (!haveShared && !requireShared)
-  console.warn(`skipping the FBX scene-object tests on a real clip: ${source} not found`);
+const source = join(mixamo, 'point', 'pointing-b3654212.fbx');
+const sourceMissing = clipsMissing ?? fileMissing(source);
 
 const node = (name: string, properties: FbxProperty[], children: FbxNode[] = []): FbxNode => ({
   name,
@@ -117,8 +115,8 @@ function withSceneObjects(bytes: Uint8Array): Uint8Array {
   return writeFbxNodes(doc);
 }
 
-describe.skipIf(!haveShared && !requireShared)('binary FBX with scene objects', () => {
-  const original = haveShared ? new Uint8Array(readFileSync(source)) : new Uint8Array();
+describeNeeding(sourceMissing, 'binary FBX with scene objects', () => {
+  const original = existsSync(source) ? new Uint8Array(readFileSync(source)) : new Uint8Array();
 
   it('the node reader and writer give an unchanged file back byte for byte', () => {
     const copy = writeFbxNodes(readFbxNodes(original));

@@ -52,7 +52,7 @@ describe('FingerAim', () => {
     const pose = aimedPose();
     binding.update(pose);
     const before = errorDeg(binding);
-    expect(aim.apply(pose, point, 0, 1)).toBe(1);
+    expect(aim.apply(pose, point, 0, 1, 0.5)).toBe(1);
     const after = errorDeg(binding);
     console.log(`finger aim: ${before.toFixed(2)} deg before, ${after.toFixed(3)} deg after`);
     expect(before).toBeGreaterThan(0.4);
@@ -64,7 +64,7 @@ describe('FingerAim', () => {
     const pose = aimedPose();
     binding.update(pose);
     const before = errorDeg(binding);
-    expect(aim.apply(pose, point, 0, 0.5)).toBe(0.5);
+    expect(aim.apply(pose, point, 0, 0.5, 0.5)).toBe(0.5);
     expect(errorDeg(binding)).toBeGreaterThan(before * 0.3);
     expect(errorDeg(binding)).toBeLessThan(before * 0.7);
   });
@@ -74,13 +74,13 @@ describe('FingerAim', () => {
     const pose = aimedPose();
     binding.update(pose);
     const bound = upperArm(binding);
-    expect(aim.apply(pose, { type: 'wave', arm: 'right', exaggeration: 0.5 }, 0, 1)).toBe(0);
-    expect(aim.apply(pose, point, 0, 0)).toBe(0);
+    expect(aim.apply(pose, { type: 'wave', arm: 'right', exaggeration: 0.5 }, 0, 1, 0.5)).toBe(0);
+    expect(aim.apply(pose, point, 0, 0, 0.5)).toBe(0);
     expect(upperArm(binding)).toEqual(bound);
     const resting = Float64Array.from(rig.neutral); // the arm hangs, far from the target
     binding.update(resting);
     const hanging = upperArm(binding);
-    expect(aim.apply(resting, point, 0, 1)).toBe(0);
+    expect(aim.apply(resting, point, 0, 1, 0.5)).toBe(0);
     expect(upperArm(binding)).toEqual(hanging);
   });
 });

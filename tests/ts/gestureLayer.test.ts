@@ -3,7 +3,7 @@
  * (MixamoBinding.read, the inverse of update), canonical poses as a character's AnimationClip
  * (poseClip) and the procedural idle (breathingIdle), on the mannequin and on a real X Bot.
  */
-import { existsSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { AnimationMixer, Object3D, Vector3 } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
@@ -19,13 +19,12 @@ import {
   createMannequin,
   poseClip,
 } from '../../src/three/index.ts';
-import { repoRoot } from '../support/helpers.ts';
+import { clipsMissing, fileMissing, mixamo } from '../support/mixamoData.ts';
+import { itNeeding } from '../support/skips.ts';
 import { idleStance, loadTiny } from './tinyAgent.ts';
 
-const xbotPath = join(repoRoot, '..', 'shared', 'mixamo', 'characters', 'xbot-002f8d26.glb');
-const requireShared = process.env.RLANIMATE_REQUIRE_SHARED === '1';
-if (!existsSync(xbotPath) && !requireShared)
-  console.warn(`skipping the X Bot read-back test: ${xbotPath} not found`);
+const xbotPath = join(mixamo, 'characters', 'xbot-002f8d26.glb');
+const xbotMissing = clipsMissing ?? fileMissing(xbotPath);
 
 /** Largest angle (degrees) between two poses' joint rotations, over `joints` (all by default). */
 function worstAngleDeg(a: ArrayLike<number>, b: ArrayLike<number>, joints?: number[]): number {
@@ -63,21 +62,18 @@ describe('MixamoBinding.read', () => {
     ).toBeLessThan(1e-4);
   });
 
-  it.skipIf(!existsSync(xbotPath) && !requireShared)(
-    'inverts update on the X Bot GLB',
-    async () => {
-      const b = readFileSync(xbotPath);
-      const gltf = await new GLTFLoader().parseAsync(
-        b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength),
-        '',
-      );
-      const binding = new MixamoBinding(rig, gltf.scene);
-      binding.update(idle[100]);
-      const back = binding.read(new Float64Array(rig.joints.length * 4), stance);
-      const bound = binding.joints.map((j) => j.joint);
-      expect(worstAngleDeg(back, idle[100], bound)).toBeLessThan(1e-3);
-    },
-  );
+  itNeeding(xbotMissing, 'inverts update on the X Bot GLB', async () => {
+    const b = readFileSync(xbotPath);
+    const gltf = await new GLTFLoader().parseAsync(
+      b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength),
+      '',
+    );
+    const binding = new MixamoBinding(rig, gltf.scene);
+    binding.update(idle[100]);
+    const back = binding.read(new Float64Array(rig.joints.length * 4), stance);
+    const bound = binding.joints.map((j) => j.joint);
+    expect(worstAngleDeg(back, idle[100], bound)).toBeLessThan(1e-3);
+  });
 
   it('gives the fallback rotation for joints the character lacks', () => {
     const m = createMannequin(rig);

@@ -2,7 +2,14 @@
  * Hostile but realistic input to the CLI and the library: each gets one clear line or error
  * that names the problem, never a stack trace, a TypeError from inside, or a silent default.
  */
-import { mkdtempSync, readFileSync, writeFileSync, chmodSync, mkdirSync, readdirSync } from 'node:fs';
+import {
+  mkdtempSync,
+  readFileSync,
+  writeFileSync,
+  chmodSync,
+  mkdirSync,
+  readdirSync,
+} from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
@@ -13,7 +20,17 @@ import { canonicalRig as rig } from '../../src/rig/index.ts';
 import { cli } from '../support/cliRun.ts';
 import { editedReader, loadTiny, tinyDir } from './tinyAgent.ts';
 
-const commands = ['metrics', 'fk', 'dataset', 'eval', 'probe', 'bench', 'generate', 'import', 'fuzz'];
+const commands = [
+  'metrics',
+  'fk',
+  'dataset',
+  'eval',
+  'probe',
+  'bench',
+  'generate',
+  'import',
+  'fuzz',
+];
 const noStack = (text: string) => expect(text).not.toMatch(/\n\s+at |TypeError|Cannot read/);
 
 describe('the CLI', () => {
@@ -50,7 +67,17 @@ describe('the CLI', () => {
     expect(r.status).toBe(2);
     expect(r.stderr).toMatch(/exaggeration/);
     noStack(r.stderr);
-    const negative = await cli('generate', '--models', tinyDir, '--type', 'wave', '--exaggeration', '-1', '--out', out);
+    const negative = await cli(
+      'generate',
+      '--models',
+      tinyDir,
+      '--type',
+      'wave',
+      '--exaggeration',
+      '-1',
+      '--out',
+      out,
+    );
     expect(negative.status).toBe(2);
     expect(negative.stderr).toMatch(/exaggeration must be a number in \[0, 1\], not -1/);
   });
@@ -64,7 +91,8 @@ describe('the CLI', () => {
   it('reports an agent.json without training, fps or a sha256 by field, with no stack', async () => {
     const broken = (edit: (m: any) => void) => {
       const dir = mkdtempSync(join(tmpdir(), 'rlanimate-manifest-'));
-      for (const f of readdirSync(tinyDir)) writeFileSync(join(dir, f), readFileSync(join(tinyDir, f)));
+      for (const f of readdirSync(tinyDir))
+        writeFileSync(join(dir, f), readFileSync(join(tinyDir, f)));
       const m = JSON.parse(readFileSync(join(dir, 'agent.json'), 'utf8'));
       edit(m);
       writeFileSync(join(dir, 'agent.json'), JSON.stringify(m));
@@ -108,13 +136,29 @@ describe('the manifest, checked as a whole at load', () => {
   const fields: [string, (m: any) => void, RegExp][] = [
     ['fps', (m) => delete m.fps, /fps must be a number/],
     ['fps 60', (m) => (m.fps = 60), /fps is 60/],
-    ['formatVersion "2"', (m) => (m.formatVersion = '2'), /formatVersion must be a number \(2\), not string "2"/],
+    [
+      'formatVersion "2"',
+      (m) => (m.formatVersion = '2'),
+      /formatVersion must be a number \(2\), not string "2"/,
+    ],
     ['training', (m) => delete m.training, /training is missing/],
-    ['training.meanFrames.point', (m) => (m.training.meanFrames = { point: 'x' }), /training\.meanFrames\.point/],
+    [
+      'training.meanFrames.point',
+      (m) => (m.training.meanFrames = { point: 'x' }),
+      /training\.meanFrames\.point/,
+    ],
     ['models', (m) => delete m.models, /models is missing/],
     ['models.step.sha256', (m) => delete m.models.step.sha256, /models\.step\.sha256 must be/],
-    ['models.portrayal.sha256', (m) => (m.models.portrayal.sha256 = 'abc'), /models\.portrayal\.sha256/],
-    ['models.step.inputs', (m) => delete m.models.step.inputs, /models\.step\.inputs must be a list/],
+    [
+      'models.portrayal.sha256',
+      (m) => (m.models.portrayal.sha256 = 'abc'),
+      /models\.portrayal\.sha256/,
+    ],
+    [
+      'models.step.inputs',
+      (m) => delete m.models.step.inputs,
+      /models\.step\.inputs must be a list/,
+    ],
     ['sizes', (m) => delete m.sizes, /sizes must be/],
     ['codec', (m) => delete m.codec, /codec must list/],
     ['condition', (m) => delete m.condition, /condition\.layout is missing/],
@@ -124,12 +168,15 @@ describe('the manifest, checked as a whole at load', () => {
     ['posteriorInput', (m) => delete m.posteriorInput, /posteriorInput/],
     ['rigSha256', (m) => delete m.rigSha256, /trained for rig/],
   ];
-  it.each(fields)('without %s: a ManifestError naming agent.json and the field', async (_, edit, want) => {
-    const load = AgentPool.load(editedReader(edit), rig);
-    await expect(load).rejects.toThrow(ManifestError);
-    await expect(AgentPool.load(editedReader(edit), rig)).rejects.toThrow(/^agent\.json: /);
-    await expect(AgentPool.load(editedReader(edit), rig)).rejects.toThrow(want);
-  });
+  it.each(fields)(
+    'without %s: a ManifestError naming agent.json and the field',
+    async (_, edit, want) => {
+      const load = AgentPool.load(editedReader(edit), rig);
+      await expect(load).rejects.toThrow(ManifestError);
+      await expect(AgentPool.load(editedReader(edit), rig)).rejects.toThrow(/^agent\.json: /);
+      await expect(AgentPool.load(editedReader(edit), rig)).rejects.toThrow(want);
+    },
+  );
 });
 
 describe('the library', () => {
@@ -137,10 +184,14 @@ describe('the library', () => {
     const pool = await loadTiny();
     const agent = pool.agents[0];
     for (const bad of [undefined, null, 3, 'x', [1, 2, 3]]) {
-      expect(() => agent.point(bad as any)).toThrow(/^point: options must be an object such as \{ target: \[x, y, z\] \}/);
+      expect(() => agent.point(bad as any)).toThrow(
+        /^point: options must be an object such as \{ target: \[x, y, z\] \}/,
+      );
       expect(() => agent.wave(bad as any)).toThrow(/^wave: options must be an object/);
     }
-    expect(() => agent.point({} as any)).toThrow('point: target must be three finite numbers, not undefined');
+    expect(() => agent.point({} as any)).toThrow(
+      'point: target must be three finite numbers, not undefined',
+    );
   });
 
   it('prints non-finite numbers as NaN and Infinity, not null', async () => {

@@ -6,7 +6,7 @@
 import { mkdtempSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { describe, expect, it } from 'vitest';
+import { expect, it } from 'vitest';
 import { clipFingertips, clipPoses, type Clip } from '../../src/data/clip.ts';
 import { clipPositions } from '../../src/data/clipPositions.ts';
 import { gestureToGlb } from '../../src/export/gltf.ts';
@@ -29,11 +29,10 @@ import { fingerErrorDeg, toTipSequence } from '../../src/metrics/index.ts';
 import { canonicalRig as rig, type Rig } from '../../src/rig/index.ts';
 import { cli } from '../support/cliRun.ts';
 import { expectWorldOrientationKept } from './foldedHips.ts';
-import { haveShared, mixamo, mixamoDataset, realData } from '../support/mixamoData.ts';
+import { clipsMissing, haveShared, mixamo, mixamoDataset } from '../support/mixamoData.ts';
+import { describeNeeding } from '../support/skips.ts';
 
-if (!realData) console.warn(`skipping real-clip importer tests: ${mixamo} not found`);
-
-describe.skipIf(!realData)('real Mixamo clips (../shared/mixamo)', () => {
+describeNeeding(clipsMissing, 'real Mixamo clips (../shared/mixamo)', () => {
   const files = ['point', 'wave'].flatMap((d) =>
     haveShared ? readdirSync(join(mixamo, d)).map((f) => join(mixamo, d, f)) : [],
   );

@@ -21,9 +21,10 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { preview } from 'vite';
 import { chromiumMissing, closePreview, launchChromium } from '../support/chromium.ts';
 import { repoRoot } from '../support/helpers.ts';
+import { itNeeding } from '../support/skips.ts';
 
 const lib = join(repoRoot, 'dist/lib');
-const mustRun = process.env.CI === 'true' || process.env.RLANIMATE_REQUIRE_SHARED === '1';
+const missingChromium = chromiumMissing();
 const work = mkdtempSync(join(tmpdir(), 'rlanimate-package-'));
 const app = join(work, 'app');
 /** What the application installs beside the package, from this repository. */
@@ -96,43 +97,48 @@ describe('the packed package, installed into an empty Vite project', () => {
     expect(named(/\.wasm$/)).toHaveLength(1);
   }, 120_000);
 
-  it("the application's build points in Chromium, with the default agent fetched beside it", async (ctx) => {
-    const missing = chromiumMissing();
-    if (missing && !mustRun) ctx.skip(`the built page runs in Chromium: ${missing}`);
-    const server = await preview({
-      root: app,
-      configFile: false,
-      preview: { port: 0, host: '127.0.0.1' },
-      logLevel: 'error',
-    });
-    const browser = await launchChromium();
-    try {
-      const page = await browser.newPage();
-      const fetched: string[] = [];
-      page.on('request', (r) => fetched.push(new URL(r.url()).pathname.split('/').pop()!));
-      await page.goto(server.resolvedUrls!.local[0]);
-      await page.waitForFunction(() => (globalThis as any).rlanimateApp, null, { timeout: 60_000 });
-      const got = await page.evaluate(() => (globalThis as any).rlanimateApp);
-      expect(got).toMatchObject({ worker: false, fused: true, steps: 20 });
-      expect(got.moved).toBeGreaterThan(0.05);
-      // Vite's names, less their 8-character hashes: the default agent and the plain wasm alone.
-      const unhashed = fetched
-        .filter((f) => /\.(json|onnx|wasm)$/.test(f))
-        .map((f) => f.replace(/-[\w-]{8}(\.\w+)$/, '$1'));
-      expect(unhashed.sort()).toEqual(['agent.json', 'ort-wasm-simd-threaded.wasm', 'step.onnx']);
-      // The same with the models in the package's worker, which the application's build bundled.
-      const inWorker = await browser.newPage();
-      await inWorker.goto(`${server.resolvedUrls!.local[0]}?worker=1`);
-      await inWorker.waitForFunction(() => (globalThis as any).rlanimateApp, null, {
-        timeout: 60_000,
+  itNeeding(
+    missingChromium && `the built page runs in Chromium: ${missingChromium}`,
+    "the application's build points in Chromium, with the default agent fetched beside it",
+    async () => {
+      const server = await preview({
+        root: app,
+        configFile: false,
+        preview: { port: 0, host: '127.0.0.1' },
+        logLevel: 'error',
       });
-      const there = await inWorker.evaluate(() => (globalThis as any).rlanimateApp);
-      expect(there).toMatchObject({ worker: true, fused: true, steps: 20, moved: got.moved });
-    } finally {
-      await browser.close();
-      await closePreview(server);
-    }
-  }, 120_000);
+      const browser = await launchChromium();
+      try {
+        const page = await browser.newPage();
+        const fetched: string[] = [];
+        page.on('request', (r) => fetched.push(new URL(r.url()).pathname.split('/').pop()!));
+        await page.goto(server.resolvedUrls!.local[0]);
+        await page.waitForFunction(() => (globalThis as any).rlanimateApp, null, {
+          timeout: 60_000,
+        });
+        const got = await page.evaluate(() => (globalThis as any).rlanimateApp);
+        expect(got).toMatchObject({ worker: false, fused: true, steps: 20 });
+        expect(got.moved).toBeGreaterThan(0.05);
+        // Vite's names, less their 8-character hashes: the default agent and the plain wasm alone.
+        const unhashed = fetched
+          .filter((f) => /\.(json|onnx|wasm)$/.test(f))
+          .map((f) => f.replace(/-[\w-]{8}(\.\w+)$/, '$1'));
+        expect(unhashed.sort()).toEqual(['agent.json', 'ort-wasm-simd-threaded.wasm', 'step.onnx']);
+        // The same with the models in the package's worker, which the application's build bundled.
+        const inWorker = await browser.newPage();
+        await inWorker.goto(`${server.resolvedUrls!.local[0]}?worker=1`);
+        await inWorker.waitForFunction(() => (globalThis as any).rlanimateApp, null, {
+          timeout: 60_000,
+        });
+        const there = await inWorker.evaluate(() => (globalThis as any).rlanimateApp);
+        expect(there).toMatchObject({ worker: true, fused: true, steps: 20, moved: got.moved });
+      } finally {
+        await browser.close();
+        await closePreview(server);
+      }
+    },
+    120_000,
+  );
 
   it('in Node, loads the default agent from the installed package and points with it', () => {
     const r = run('node', ['point.mjs']);

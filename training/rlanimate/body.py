@@ -22,7 +22,9 @@ def segment_distance(p1: torch.Tensor, q1: torch.Tensor, p2: torch.Tensor, q2: t
     a, b, c = (d1 * d1).sum(-1), (d1 * d2).sum(-1), (d1 * r).sum(-1)
     e, f = (d2 * d2).sum(-1), (d2 * r).sum(-1)
     denom = a * e - b * b
-    s = torch.where(denom > PARALLEL * a * e, ((b * f - c * e) / denom.clamp_min(PARALLEL)).clamp(0, 1), 0 * a)
+    s = torch.where(
+        denom > PARALLEL * a * e, ((b * f - c * e) / denom.clamp_min(PARALLEL)).clamp(0, 1), 0 * a
+    )
     t = ((b * s + f) / e.clamp_min(PARALLEL)).clamp(0, 1)
     s = ((b * t - c) / a.clamp_min(PARALLEL)).clamp(0, 1)
     gap = r + d1 * s[..., None] - d2 * t[..., None]
@@ -38,10 +40,16 @@ def limb_gaps(points: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     head, top = points["head"][:, None], points["head_top"][:, None]
     elbow, wrist, base, tip = points["elbow"], points["wrist"], points["base"], points["tip"]
     expand = lambda p: p.expand_as(wrist)  # noqa: E731
-    forearm_torso = segment_distance(expand(hips), expand(neck), elbow, wrist) - TORSO_RADIUS_M - FOREARM_RADIUS_M
+    forearm_torso = (
+        segment_distance(expand(hips), expand(neck), elbow, wrist) - TORSO_RADIUS_M - FOREARM_RADIUS_M
+    )
     hand_torso = segment_distance(expand(hips), expand(neck), wrist, base) - TORSO_RADIUS_M - HAND_RADIUS_M
-    hand_head = torch.minimum(
-        segment_distance(expand(head), expand(top), wrist, base),
-        segment_distance(expand(head), expand(top), base, tip),
-    ) - HEAD_RADIUS_M - HAND_RADIUS_M
+    hand_head = (
+        torch.minimum(
+            segment_distance(expand(head), expand(top), wrist, base),
+            segment_distance(expand(head), expand(top), base, tip),
+        )
+        - HEAD_RADIUS_M
+        - HAND_RADIUS_M
+    )
     return {"torso": torch.minimum(forearm_torso, hand_torso), "head": hand_head}

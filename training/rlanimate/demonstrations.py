@@ -100,7 +100,9 @@ def demonstration(
         fingers=F.normalize(tips - base, dim=-1).float(),
         shape=display_fingers(rig, env, shapes, clip.type, arm, clip.frames),
         target=torch.tensor(clip.label["target"] if clip.type == "point" else [0.0, 0.0, 0.0]).float(),
-        hold=(reach_profile(clip, rig) >= HOLD_BAND).float() if clip.type == "point" else torch.zeros(clip.frames),
+        hold=(reach_profile(clip, rig) >= HOLD_BAND).float()
+        if clip.type == "point"
+        else torch.zeros(clip.frames),
         reference=0.0 if clip.provenance.get(TASK) else 1.0,
     )
 

@@ -23,6 +23,7 @@ from .model_card import model_card
 from .onnx_files import export_models, export_module, sizes_of
 from .parity import check_parity
 from .step_export import PackedStep, step_contract, step_layout
+from .style_distance import style_report
 
 
 def _shown(path: Path) -> str:
@@ -43,9 +44,18 @@ def training_styles(run: TrainedRun, data_dir: Path | None) -> tuple[list[dict],
                 {"name": clip.name, "type": clip.type, "source": clip.provenance.get("source")}
             )
     styles = styles_entry(run, by_style)
+    if run.agent.styles is not None and run.training.get("meanFrames"):
+        frames = {k: max(12, round(v)) for k, v in run.training["meanFrames"].items()}
+        report = style_report(run, frames, {s["name"]: len(s["clips"]) for s in styles})
+        for s in styles:
+            s["label"] = report["labels"].get(s["name"], s["name"])
+            s["distancesCm"] = report["distancesCm"].get(s["name"], {})
+            if s["name"] in report["shownAs"]:
+                target = report["shownAs"][s["name"]]
+                s["shownAs"] = {"style": target, "distanceCm": report["distancesCm"][s["name"]][target]}
     defaults = {}
     for kind in ("point", "wave"):
-        mine = [s for s in styles if s["type"] == kind]
+        mine = [s for s in styles if s["type"] == kind and "shownAs" not in s]
         if mine:
             defaults[kind] = max(mine, key=lambda s: len(s["clips"]))["name"]
     return styles, defaults

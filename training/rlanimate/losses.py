@@ -22,10 +22,10 @@ from typing import NamedTuple
 import torch
 import torch.nn.functional as F
 
+from .body import limb_gaps
 from .buffer import Chunk
 from .config import TrainConfig
 from .environment import FKEnvironment
-from .body import limb_gaps
 from .hand_shapes import shape_weight
 from .models import Agent, BehaviourState
 from .rollout import Carry, initial_carry, recurrent_step, sequence_inputs, unroll
@@ -160,7 +160,9 @@ def burn_in(agent: Agent, env: FKEnvironment, chunk: Chunk, condition: torch.Ten
             motion[rows, t],
         )
         carry = Carry(
-            BehaviourState(*(_set_rows(a, b, live) for a, b in zip(carry.state, step.carry.state, strict=True))),
+            BehaviourState(
+                *(_set_rows(a, b, live) for a, b in zip(carry.state, step.carry.state, strict=True))
+            ),
             _set_rows(carry.action, step.carry.action, live),
             _set_rows(carry.real, step.carry.real, live),
         )
@@ -188,7 +190,10 @@ def chunk_losses(
     behaviour = agent.behaviour
     length = chunk.objective.shape[1]
     noise = torch.stack(
-        [torch.randn(chunk.objective.shape[0], config.model.stochastic_size, generator=generator) for _ in range(length)],
+        [
+            torch.randn(chunk.objective.shape[0], config.model.stochastic_size, generator=generator)
+            for _ in range(length)
+        ],
         1,
     )
     # The agent's own actions feed the next step (teacher forcing only in the supervised

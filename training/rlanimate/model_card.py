@@ -3,6 +3,8 @@ number read from agent.json (whose `evaluation` holds the outputs of `rlanimate 
 
 from __future__ import annotations
 
+from .style_distance import SAME_STYLE_CM
+
 METRICS = (
     ("score", "score", "{:.2f}"),
     ("scoreWithoutPenalty", "score w/o penalty", "{:.2f}"),
@@ -52,12 +54,33 @@ def probe_lines(probe: dict | None) -> list[str]:
     reversals = min((w["reversals"] for w in probe["waves"]), default=None)
     weakest = min(probe["waves"], key=lambda w: w["reversals"]) if probe["waves"] else None
     waving = sum(w["reversals"] >= 4 for w in probe["waves"])
+    deg = lambda g: "–" if g["medianDeg"] is None else f"{g['medianDeg']:.1f}°"  # noqa: E731
     lines = [
         f"## Where no clip says what to do (`{probe.get('command', 'npx rlanimate probe --models public/models --json')}`)",
         "",
         f"- Pointing at {a['targets']} random targets from the rest pose, aim correction off: median finger error "
         f"{a['medianDeg']:.1f}°; {a['near']} nearer than 0.7 m: {a['nearMedianDeg']:.1f}°. Per style: {per_style}.",
     ]
+    if "bands" in a:
+        bands = ", ".join(f"{band} m {deg(g)} ({g['targets']})" for band, g in a["bands"].items())
+        lines += [
+            f"- By distance from the shoulder: {bands}. By side: own {deg(a['sides']['own'])} "
+            f"({a['sides']['own']['targets']}), across the body {deg(a['sides']['across'])} "
+            f"({a['sides']['across']['targets']}).",
+            f"- The hold: the fingertip drifts {a['holdDriftCm']['median']:.1f} cm (median), "
+            f"{a['holdDriftCm']['max']:.1f} cm at most; a hand in the head: {a['handHeadPenetrationCm']:.1f} cm at most.",
+        ]
+    if probe["waves"] and "faceClearanceCm" in probe["waves"][0]:
+        clear = min(probe["waves"], key=lambda w: w["faceClearanceCm"])
+        travel = {}
+        for w in probe["waves"]:
+            travel.setdefault(w["exaggeration"], []).append(w["wristTravelCm"])
+        mean_travel = ", ".join(f"{e:g}: {sum(v) / len(v):.1f} cm" for e, v in sorted(travel.items()))
+        lines.append(
+            f"- Waves: the wrist's side-to-side travel by exaggeration (mean over styles and arms) {mean_travel}; "
+            f"the least clearance of the waving hand from the head {clear['faceClearanceCm']:.1f} cm "
+            f"({clear['style']}, {clear['arm']} arm, exaggeration {clear['exaggeration']:g})."
+        )
     if weakest is not None:
         lines.append(
             f"- Waves at exaggerations 0, 0.5 and 1 with each arm in every style: {waving} of {len(probe['waves'])} "
@@ -69,6 +92,35 @@ def probe_lines(probe: dict | None) -> list[str]:
         lines.append(
             f"- At {scale}x length: largest joint step {max(d['maxJointStepM'] for d in rows):.3f} m, "
             f"deepest torso penetration {100 * max(d['torsoPenetrationM'] for d in rows):.1f} cm."
+        )
+    return lines + [""]
+
+
+def style_lines(styles: list[dict]) -> list[str]:
+    """The styles as the list offers them: each label with the Mixamo animation it came from, and
+    those that move like another (within the export's distance) under the one they are shown as."""
+    if not any("label" in s for s in styles):
+        return []
+    lines = [
+        "## Styles",
+        "",
+        "Each style's portrayals of the same objectives from the rest stance (16 points over the reachable range, "
+        "waves at exaggerations 0, 0.5 and 1, both arms) against every other style's: the mean distance of the ten "
+        f"metric joints (`distancesCm` in agent.json). Within {SAME_STYLE_CM} cm of a style with more clips, a style "
+        "is listed under it (`shownAs`).",
+        "",
+    ]
+    for s in styles:
+        if "shownAs" in s:
+            continue
+        alike = [
+            f"`{o['name']}` ({o['shownAs']['distanceCm']:.1f} cm)"
+            for o in styles
+            if o.get("shownAs", {}).get("style") == s["name"]
+        ]
+        more = f"; moves like it, so not listed: {', '.join(alike)}" if alike else ""
+        lines.append(
+            f"- {s['type']} **{s.get('label', s['name'])}** (`{s['name']}`, {len(s.get('clips', []))} clips{more})"
         )
     return lines + [""]
 
@@ -107,6 +159,7 @@ def model_card(m: dict) -> str:
         + "); rest pose: the training clips' most central first frame; hand shapes: the training clips' mean finger poses",
         "",
     ]
+    lines += style_lines(m.get("styles", []))
     lines += eval_tables(m["evaluation"])
     lines += probe_lines(m["evaluation"].get("probe"))
     return "\n".join(lines)

@@ -164,7 +164,9 @@ def draw_target(rig: Rig, arm: str, generator: torch.Generator) -> torch.Tensor:
         az = math.radians(AZIMUTH_DEG[0] + (AZIMUTH_DEG[1] - AZIMUTH_DEG[0]) * float(u[0]))
         el = math.radians(ELEVATION_DEG[0] + (ELEVATION_DEG[1] - ELEVATION_DEG[0]) * float(u[1]))
         r = DISTANCE_M[0] * (DISTANCE_M[1] / DISTANCE_M[0]) ** float(u[2])
-        direction = torch.tensor([side * math.sin(az) * math.cos(el), math.sin(el), math.cos(az) * math.cos(el)])
+        direction = torch.tensor(
+            [side * math.sin(az) * math.cos(el), math.sin(el), math.cos(az) * math.cos(el)]
+        )
         target = s + r * direction.to(s.dtype)
         if not inside_body(rig, target):
             return target

@@ -1,0 +1,153 @@
+"""How far apart an agent's styles move, measured on its own portrayals, and what each looks
+like in words: the export merges near-identical styles in the list it offers (each keeps its
+vector; a merged one names the style it is shown as) and labels each for a person to read.
+
+Distance: each style portrays the same objectives from the rest stance (points at STYLE_TARGETS
+targets drawn over the reachable range, both arms; waves at exaggerations 0, 0.5 and 1, both
+arms); the distance of two styles is the mean over objectives, frames and the ten metric joints
+of their positions' distance, in centimetres."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import torch
+
+from .checkpoint import TrainedRun
+from .clips import Clip
+from .evaluation import Portrayer
+from .metrics import ELBOW, INDEX, SIDE, WRIST, apex_frame
+from .objective import shoulder_rest_position
+from .reaim import draw_target
+
+STYLE_TARGETS = 16
+SAME_STYLE_CM = 2.5  # two styles this close move alike to the eye: the list offers one
+EXAGGERATIONS = (0.0, 0.5, 1.0)
+
+
+def _objectives(run: TrainedRun, kind: str, frames: int) -> list[Clip]:
+    """Stand-in clips (rest stance held) that carry only the objectives to portray."""
+    g = torch.Generator().manual_seed(7)
+    stance = run.stance[None].expand(frames, -1, -1).clone()
+    out = []
+    for k in range(STYLE_TARGETS if kind == "point" else len(EXAGGERATIONS) * 2):
+        arm = "left" if k % 2 == 0 else "right"
+        label = (
+            {"type": "point", "arm": arm, "target": [float(v) for v in draw_target(run.rig, arm, g)]}
+            if kind == "point"
+            else {"type": "wave", "arm": arm, "exaggeration": EXAGGERATIONS[k // 2]}
+        )
+        out.append(Clip(f"probe-{kind}-{k}", label, stance, {}))
+    if kind == "point":
+        # Last, the point the label describes: straight ahead of the right shoulder, 1.5 m.
+        ahead = shoulder_rest_position(run.rig, "right") + torch.tensor([0.0, 0.0, 1.5], dtype=torch.float64)
+        out.append(
+            Clip("probe-point-ahead", {"type": "point", "arm": "right", "target": ahead.tolist()}, stance, {})
+        )
+    return out
+
+
+def style_portrayals(
+    run: TrainedRun, kind: str, frames: int
+) -> tuple[list[Clip], dict[str, list[np.ndarray]]]:
+    """Each style of `kind`'s joint positions [frames, 10, 3] on the shared objectives."""
+    who = Portrayer(run.agent, run.rig, run.codec, run.styles, run.hand_shapes, [])
+    clips = _objectives(run, kind, frames)
+    out = {}
+    for k, name in enumerate(run.styles):
+        if run.style_types[name] != kind:
+            continue
+        positions, _ = who.portray(clips, [frames] * len(clips), [k] * len(clips))
+        out[name] = positions
+    return clips, out
+
+
+def distances_cm(portrayals: dict[str, list[np.ndarray]]) -> dict[str, dict[str, float]]:
+    names = sorted(portrayals)
+    out: dict[str, dict[str, float]] = {a: {} for a in names}
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:
+            d = np.mean(
+                [
+                    np.linalg.norm(x - y, axis=-1).mean()
+                    for x, y in zip(portrayals[a], portrayals[b], strict=True)
+                ]
+            )
+            out[a][b] = out[b][a] = round(100 * float(d), 2)
+    return out
+
+
+def merged(distances: dict[str, dict[str, float]], clips_per_style: dict[str, int]) -> dict[str, str]:
+    """Each style within SAME_STYLE_CM of a style with more training clips (then the earlier
+    name), as the style it is shown as; chains resolve to one."""
+    rank = sorted(distances, key=lambda s: (-clips_per_style.get(s, 0), s))
+    shown_as: dict[str, str] = {}
+    for s in rank:
+        if s in shown_as:
+            continue
+        for other in rank:
+            if other != s and other not in shown_as and distances[s].get(other, math.inf) < SAME_STYLE_CM:
+                shown_as[other] = s
+    return shown_as
+
+
+def _angle_deg(a: np.ndarray, b: np.ndarray) -> float:
+    cos = float(a @ b / max(np.linalg.norm(a) * np.linalg.norm(b), 1e-9))
+    return math.degrees(math.acos(max(-1.0, min(1.0, cos))))
+
+
+def point_words(x: np.ndarray, arm: str) -> list[str]:
+    """What a point looks like at its apex: the arm's bend and where the other hand is."""
+    t = apex_frame(x, arm)
+    s, o = SIDE[arm], SIDE["left" if arm == "right" else "right"]
+    upper, fore = x[t, s + ELBOW] - x[t, s + 1], x[t, s + WRIST] - x[t, s + ELBOW]
+    bend = _angle_deg(upper, fore)
+    words = ["straight arm" if bend < 25 else "elbow slightly bent" if bend < 60 else "elbow bent"]
+    wrist = x[t, o + WRIST]
+    if wrist[1] > 0.25:
+        words.append("other hand raised")
+    elif wrist[1] > -0.15 and math.hypot(wrist[0], wrist[2]) < 0.3:
+        words.append("other hand on the waist")
+    return words
+
+
+def wave_words(x: np.ndarray, arm: str) -> list[str]:
+    """What a wave looks like: how high the hand is held while it swings."""
+    s = SIDE[arm]
+    raised = x[:, s + INDEX, 1] > x[:, s + ELBOW, 1]
+    if not raised.any():
+        return ["hand kept low"]
+    height = float(np.median(x[raised, s + INDEX, 1] - x[raised, s + 1, 1]))
+    return [
+        "hand above the head"
+        if height > 0.35
+        else "hand at head height"
+        if height > 0.15
+        else "hand at the shoulder"
+    ]
+
+
+def animation_name(style: str) -> str:
+    """The Mixamo animation a style came from, from its group name ('angry-point-1-ba5e58bc')."""
+    words = [w for w in style.split("-")[:-1] if not w.isdigit()]
+    text = " ".join(words) or style
+    return text[:1].upper() + text[1:]
+
+
+def style_report(run: TrainedRun, frames: dict[str, int], clips_per_style: dict[str, int]) -> dict:
+    """Per style: its label, the style it is shown as where it moves like one with more clips,
+    and every distance measured."""
+    labels, distances, shown_as = {}, {}, {}
+    for kind in ("point", "wave"):
+        if not any(t == kind for t in run.style_types.values()):
+            continue
+        clips, portrayals = style_portrayals(run, kind, frames[kind])
+        d = distances_cm(portrayals)
+        distances.update(d)
+        shown_as.update(merged(d, clips_per_style))
+        for name, xs in portrayals.items():
+            describe = point_words if kind == "point" else wave_words
+            words = describe(xs[-1], clips[-1].label["arm"])
+            labels[name] = f"{animation_name(name)}: {', '.join(words)}"
+    return {"labels": labels, "distancesCm": distances, "shownAs": shown_as, "sameStyleCm": SAME_STYLE_CM}
