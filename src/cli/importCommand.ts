@@ -13,7 +13,8 @@ import { canonicalRig } from '../rig/index.ts';
 import { UsageError } from './errors.ts';
 import type { CommandResult } from './result.ts';
 
-export const importUsage = 'rlanimate import FILES|DIRS... --out DIR [--type point|wave] [--json]';
+export const importUsage =
+  'rlanimate import FILES|DIRS... --out DIR [--type point|wave] [--animation NAME] [--json]';
 
 /**
  * Imports FBX/GLB files to clips in DIR and reports each file. Every clip is written to a
@@ -25,6 +26,7 @@ export async function importCommand(argv: string[]): Promise<CommandResult> {
     options: {
       out: { type: 'string' },
       type: { type: 'string' },
+      animation: { type: 'string' },
       json: { type: 'boolean', default: false },
     },
     allowPositionals: true,
@@ -44,7 +46,12 @@ export async function importCommand(argv: string[]): Promise<CommandResult> {
     else sources.push(s);
   }
   const rig = canonicalRig;
-  const result = await importBatch(rig, sources, values.type as 'point' | 'wave' | undefined);
+  const result = await importBatch(
+    rig,
+    sources,
+    values.type as 'point' | 'wave' | undefined,
+    values.animation,
+  );
   result.rejected.unshift(...unreadable);
   mkdirSync(values.out, { recursive: true });
   for (const c of result.imported) {

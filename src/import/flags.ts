@@ -23,6 +23,10 @@
  *   not see as waving. On ../shared/mixamo the Waving clips turn 4 to 8 times; the Hand Raising
  *   clips (31 degrees) and the Standing Greetings (19 degrees) turn 3 times, Wave (6cb152b7) 3,
  *   the half-second Waving Gestures 1 or 2;
+ * - not-a-gesture: neither hand travels GESTURE_MIN_REACH arm lengths from where it starts (an
+ *   idle, a nod, a shrug): whatever the folder or --type says, there is no point or wave to
+ *   learn. Every point and wave of ../shared/mixamo reaches farther; its idles move their wrists
+ *   a few centimetres;
  * - finger-curled: a point whose index finger is not extended at the hold, so its finger shows
  *   no direction to label: the finger (index base to tip) bends more than MAX_FINGER_BEND_DEG
  *   from the hand's line (wrist to index base). Extended fingers bend 10 to 46 degrees (the angry
@@ -35,7 +39,13 @@ import { INDEX, SHOULDER, SIDE, WRIST, armLength, at, dist } from './jointPositi
 import type { MotionLabel } from './label.ts';
 
 export type FlagCode =
-  'type-mismatch' | 'mid-gesture' | 'several-gestures' | 'too-long' | 'no-swing' | 'finger-curled';
+  | 'not-a-gesture'
+  | 'type-mismatch'
+  | 'mid-gesture'
+  | 'several-gestures'
+  | 'too-long'
+  | 'no-swing'
+  | 'finger-curled';
 
 export interface ClipFlag {
   code: FlagCode;
@@ -60,19 +70,26 @@ export function startHeight(x: PositionSequence, arm: Arm): number {
   return (at(x, 0, s + WRIST)[1] - at(x, 0, s + SHOULDER)[1]) / armLength(x, arm);
 }
 
+/** The wrist's distance from where it starts, per frame, in arm lengths. */
+function wristReach(x: PositionSequence, arm: Arm): number[] {
+  const s = SIDE[arm];
+  const length = armLength(x, arm);
+  const start = at(x, 0, s + WRIST);
+  return Array.from({ length: x.frames }, (_, t) => dist(at(x, t, s + WRIST), start) / length);
+}
+
+/** The farthest the wrist travels from where it starts, in arm lengths. */
+export function farthestReach(x: PositionSequence, arm: Arm): number {
+  return Math.max(...wristReach(x, arm));
+}
+
 /**
  * How many times the hand leaves its starting pose: beyond half its farthest reach, after being
  * back within GESTURE_RETURN arm lengths of it (0 for a hand that never reaches
  * GESTURE_MIN_REACH).
  */
 export function gestureCount(x: PositionSequence, arm: Arm): number {
-  const s = SIDE[arm];
-  const length = armLength(x, arm);
-  const start = at(x, 0, s + WRIST);
-  const reach = Array.from(
-    { length: x.frames },
-    (_, t) => dist(at(x, t, s + WRIST), start) / length,
-  );
+  const reach = wristReach(x, arm);
   const farthest = Math.max(...reach);
   if (farthest < GESTURE_MIN_REACH) return 0;
   let count = 0,
@@ -108,6 +125,14 @@ export function motionFlags(
   motion: MotionLabel,
 ): ClipFlag[] {
   const flags: ClipFlag[] = [];
+  const reach = Math.max(farthestReach(x, 'left'), farthestReach(x, 'right'));
+  if (reach < GESTURE_MIN_REACH) {
+    flags.push({
+      code: 'not-a-gesture',
+      reason: `no hand leaves its starting pose (the farthest travels ${reach.toFixed(2)} arm lengths; a gesture's hand travels at least ${GESTURE_MIN_REACH}): an idle or a pose, not a ${type}`,
+    });
+    return flags;
+  }
   if (type !== motion.motionType)
     flags.push({
       code: 'type-mismatch',

@@ -73,12 +73,13 @@ export async function importBatch(
   rig: Rig,
   files: SourceFile[],
   type?: GestureType,
+  animation?: string,
 ): Promise<BatchResult> {
   const imported: ImportedClip[] = [];
   const rejected: Rejection[] = [];
   for (const f of files) {
     try {
-      imported.push(await importFile(rig, f.bytes, f.path, type));
+      imported.push(await importFile(rig, f.bytes, f.path, type, animation));
     } catch (e) {
       rejected.push({ file: f.path, reason: rejectionReason(e) });
     }

@@ -66,14 +66,15 @@ export async function importFile(
   bytes: Uint8Array,
   path: string,
   type?: GestureType,
+  animation?: string,
 ): Promise<ImportedClip> {
   const file = await loadAnimatedFile(bytes);
   const match = matchSkeleton(rig, file.root);
-  const animation = mainAnimation(file.animations, match);
+  const take = mainAnimation(file.animations, match, animation);
   const quiet = silenceLoaderWarnings(); // the mixer warns about tracks on unmatched nodes
   let frames: Float64Array[];
   try {
-    frames = sampleAnimation(rig, file.root, match, animation);
+    frames = sampleAnimation(rig, file.root, match, take);
   } finally {
     quiet.restore();
   }
@@ -133,7 +134,7 @@ export async function importFile(
     info: {
       scheme: match.scheme,
       prefix: match.prefix,
-      animation: animation.name,
+      animation: take.name,
       sourceFrames: sampled,
       kind: file.kind,
     },

@@ -142,7 +142,36 @@ export function tracksOnSkeleton(clip: AnimationClip, match: SkeletonMatch): num
  * The animation a file is about: the one animating most matched joints, the longest on a tie
  * (Mixamo's files with a skin also carry an empty "Take 001").
  */
-export function mainAnimation(clips: AnimationClip[], match: SkeletonMatch): AnimationClip {
+/** An animation shorter than this is a pose or an empty take, not a motion to choose among. */
+const MIN_ANIMATION_S = 0.1;
+
+/** A take's name as a user picks it: Mixamo's FBX takes repeat per armature ("Armature|mixamo.com"). */
+export const animationName = (clip: AnimationClip) => clip.name.split('|').pop() || clip.name;
+
+/**
+ * The animation to import: the one named `name` where given; otherwise the file's only motion
+ * (the take that moves most of the skeleton's bones, the longest of equals). A file with several
+ * different motions (a character file's agree, idle, run, walk) is refused with their names:
+ * which one is the gesture is the user's to say.
+ */
+export function mainAnimation(
+  clips: AnimationClip[],
+  match: SkeletonMatch,
+  name?: string,
+): AnimationClip {
+  const moving = clips.filter((c) => c.duration >= MIN_ANIMATION_S && tracksOnSkeleton(c, match) > 0);
+  const names = [...new Set(moving.map(animationName))];
+  if (name !== undefined) {
+    const chosen = moving.filter((c) => animationName(c) === name || c.name === name);
+    if (chosen.length === 0)
+      throw new ImportError(
+        `no animation named '${name}'; the file's animations are ${names.join(', ') || 'none'}`,
+      );
+    clips = chosen;
+  } else if (names.length > 1)
+    throw new ImportError(
+      `the file holds ${names.length} animations (${names.join(', ')}): choose one with --animation NAME`,
+    );
   let best: AnimationClip | null = null;
   let bestTracks = 0;
   for (const clip of clips) {

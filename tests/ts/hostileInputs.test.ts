@@ -18,6 +18,8 @@ import { AgentPool } from '../../src/agent/pool.ts';
 import { joinNegativeNumbers } from '../../src/cli/main.ts';
 import { canonicalRig as rig } from '../../src/rig/index.ts';
 import { cli } from '../support/cliRun.ts';
+import { clipsMissing, mixamo } from '../support/mixamoData.ts';
+import { itNeeding } from '../support/skips.ts';
 import { editedReader, loadTiny, tinyDir } from './tinyAgent.ts';
 
 const commands = [
@@ -130,6 +132,48 @@ describe('the CLI', () => {
       expect(denied.stderr).toMatch(/no permission|read-only/);
     }
   });
+});
+
+describe('the importer on what is not one gesture', () => {
+  itNeeding(
+    clipsMissing,
+    'refuses a character file of several animations, naming them; imports the one named',
+    async () => {
+      const out = mkdtempSync(join(tmpdir(), 'rlanimate-character-'));
+      const xbot = join(mixamo, 'characters', 'xbot-002f8d26.glb');
+      const r = await cli('import', xbot, '--out', out, '--json');
+      expect(r.status).toBe(1);
+      const report = JSON.parse(r.stdout);
+      expect(report.imported).toEqual([]);
+      expect(report.rejected[0].reason).toContain(
+        'the file holds 5 animations (agree, headShake, idle, run, walk): choose one with --animation NAME',
+      );
+      const named = await cli('import', xbot, '--animation', 'agree', '--out', out, '--json');
+      const agree = JSON.parse(named.stdout).imported[0];
+      // A nod moves no hand: not a gesture, whatever the motion's label.
+      expect(agree.flags.map((f: { code: string }) => f.code)).toEqual(['not-a-gesture']);
+      const missing = await cli('import', xbot, '--animation', 'wave', '--out', out, '--json');
+      expect(JSON.parse(missing.stdout).rejected[0].reason).toContain("no animation named 'wave'");
+    },
+    60_000,
+  );
+
+  itNeeding(
+    clipsMissing,
+    'flags an idle not-a-gesture, with or without --type point',
+    async () => {
+      const idle = join(mixamo, 'idle', 'breathing-idle-431fc725.fbx');
+      for (const args of [[], ['--type', 'point']]) {
+        const out = mkdtempSync(join(tmpdir(), 'rlanimate-idle-'));
+        const r = await cli('import', idle, ...args, '--out', out, '--json');
+        const report = JSON.parse(r.stdout);
+        const codes = report.imported[0].flags.map((f: { code: string }) => f.code);
+        expect(codes, args.join(' ')).toContain('not-a-gesture');
+        expect(report.imported[0].flags[0].reason).toMatch(/no hand leaves its starting pose/);
+      }
+    },
+    60_000,
+  );
 });
 
 describe('the manifest, checked as a whole at load', () => {

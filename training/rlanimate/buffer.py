@@ -42,6 +42,8 @@ class Chunk:
     target: torch.Tensor  # [C, 3] the pointing target (zeros for waves)
     hold: torch.Tensor  # [C, L] 1 at the point's hold
     reference: torch.Tensor  # [C] 1 where the chunk's motion is one to imitate
+    imitate: torch.Tensor  # [C, 45] L3's weight per action component
+    imitate_joints: torch.Tensor  # [C, 10] the position term's weight per metric joint
 
 
 class EpisodeBuffer:
@@ -103,4 +105,6 @@ class EpisodeBuffer:
             target=torch.stack([ep.demo.target for ep in episodes]),
             hold=window(lambda ep: ep.demo.hold),
             reference=torch.tensor([ep.demo.reference for ep in episodes]),
+            imitate=torch.stack([ep.demo.imitate for ep in episodes]),
+            imitate_joints=torch.stack([ep.demo.imitate_joints for ep in episodes]),
         )

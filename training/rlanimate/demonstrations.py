@@ -31,6 +31,7 @@ from .rig import Rig
 REACH_BLEND = 0.5
 # The point's hold: the frames where the index base is within this fraction of its farthest.
 HOLD_BAND = 0.9
+TASK_ARM_IMITATION = 0.2
 # A clip whose provenance has this key set is a task episode: its timing, style and start, a
 # target no clip was aimed at, and no motion to imitate (later augmentations keep the key).
 TASK = "task"
@@ -52,6 +53,11 @@ class Demonstration:
     target: torch.Tensor  # [3] the pointing target (root frame); zeros for a wave
     hold: torch.Tensor  # [F] 1 at the frames of the point's hold (HOLD_BAND), 0 elsewhere
     reference: float  # 1 where m_t is a motion to imitate, 0 for a task episode (no reference)
+    # L3's weight per action component [45] and per metric joint [10]: 1 for a reference; for a
+    # task episode, the clip's stance and style on the rest of the body, and only a light pull
+    # (TASK_ARM_IMITATION) on the gesturing arm, which the task terms aim.
+    imitate: torch.Tensor
+    imitate_joints: torch.Tensor
 
     @property
     def frames(self) -> int:
@@ -87,6 +93,7 @@ def demonstration(
     tips = clip_fingertips(clip, rig)
     base = positions[:, [4, 9]]
     arm = clip.label["arm"]
+    task = bool(clip.provenance.get(TASK))
     return Demonstration(
         name=clip.name,
         kind=clip.type,
@@ -103,8 +110,20 @@ def demonstration(
         hold=(reach_profile(clip, rig) >= HOLD_BAND).float()
         if clip.type == "point"
         else torch.zeros(clip.frames),
-        reference=0.0 if clip.provenance.get(TASK) else 1.0,
+        reference=0.0 if task else 1.0,
+        imitate=_arm_weights(rig.joints, [rig.joints[j] for j in codec.joints], arm, task, 3),
+        imitate_joints=_arm_weights(
+            rig.joints, [rig.joints[j] for j in rig.description_joints], arm, task, 1
+        ),
     )
+
+
+def _arm_weights(_: list[str], names: list[str], arm: str, task: bool, per: int) -> torch.Tensor:
+    """Per joint of `names` (`per` numbers each): TASK_ARM_IMITATION on the gesturing arm's joints
+    of a task episode, 1 elsewhere."""
+    side = "Left" if arm == "left" else "Right"
+    w = [TASK_ARM_IMITATION if task and n.startswith(side) else 1.0 for n in names]
+    return torch.tensor(w, dtype=torch.float32).repeat_interleave(per)
 
 
 def reach_profile(clip: Clip, rig: Rig) -> torch.Tensor:

@@ -76,8 +76,9 @@ def pose_terms(
     reference = (chunk.mask * chunk.reference[:, None]).reshape(-1)
     got, fingers, points = env.body(flat, chunk.shape.reshape(-1, 4, 4))
     want = chunk.positions.reshape(got.shape)
-    miss = F.huber_loss(got, want, delta=config.position_delta, reduction="none").mean((1, 2))
-    position = (miss * reference).sum() / reference.sum().clamp_min(1) / config.position_delta
+    joints = chunk.imitate_joints.repeat_interleave(actions.shape[1], 0) * chunk.mask.reshape(-1, 1)
+    miss = F.huber_loss(got, want, delta=config.position_delta, reduction="none").mean(2)
+    position = (miss * joints).sum() / joints.sum().clamp_min(1) / config.position_delta
     off = F.huber_loss(
         fingers, chunk.fingers.reshape(fingers.shape), delta=config.finger_delta, reduction="none"
     )
@@ -210,14 +211,15 @@ def chunk_losses(
     # The per-step terms over all steps at once, [C, L], padding masked out.
     mask, steps = chunk.mask, chunk.mask.sum()
     action = torch.stack(actions, 1)
-    # L3 and the Beta's likelihood on the chunks with a motion to imitate.
+    # L3 by each chunk's weights per action component (a task episode's gesturing arm is the
+    # task terms'); the Beta's likelihood on the chunks with a motion to imitate.
+    weights = mask[..., None] * chunk.imitate[:, None]
+    huber = F.huber_loss(action, chunk.motion, delta=config.huber_delta, reduction="none")
+    imitation = (huber * weights).sum() / weights.sum().clamp_min(1e-6) / config.huber_delta
     reference = mask * chunk.reference[:, None]
-    references = reference.sum().clamp_min(1)
-    huber = F.huber_loss(action, chunk.motion, delta=config.huber_delta, reduction="none").mean(-1)
-    imitation = (huber * reference).sum() / references / config.huber_delta
     nll = (
         beta_nll(torch.stack(alphas, 1), torch.stack(betas, 1), chunk.motion).mean(-1) * reference
-    ).sum() / references
+    ).sum() / reference.sum().clamp_min(1)
     step_kl = kl_divergence(
         torch.stack([q.mean for q in posteriors], 1),
         torch.stack([q.std for q in posteriors], 1),

@@ -104,10 +104,13 @@ def point_words(x: np.ndarray, arm: str) -> list[str]:
     upper, fore = x[t, s + ELBOW] - x[t, s + 1], x[t, s + WRIST] - x[t, s + ELBOW]
     bend = _angle_deg(upper, fore)
     words = ["straight arm" if bend < 25 else "elbow slightly bent" if bend < 60 else "elbow bent"]
+    # The other arm: raised, bent with the hand at the waist (a hanging arm is straight), or
+    # left hanging (not mentioned).
     wrist = x[t, o + WRIST]
+    other_bend = _angle_deg(x[t, o + ELBOW] - x[t, o + 1], wrist - x[t, o + ELBOW])
     if wrist[1] > 0.25:
         words.append("other hand raised")
-    elif wrist[1] > -0.15 and math.hypot(wrist[0], wrist[2]) < 0.3:
+    elif other_bend > 60 and wrist[1] > -0.25:
         words.append("other hand on the waist")
     return words
 
