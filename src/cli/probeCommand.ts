@@ -52,6 +52,7 @@ function table(r: ProbeResult): string {
       .join(', ')}`,
     `  own side ${f(a.sides.own.medianDeg)} (${a.sides.own.targets}), across the body ${f(a.sides.across.medianDeg)} (${a.sides.across.targets})`,
     `hold drift ${f(a.holdDriftCm.median)} cm median, ${f(a.holdDriftCm.max)} cm at most; hand in the head ${f(a.handHeadPenetrationCm)} cm at most`,
+    `aim correction on (${r.aimed.targets} targets, the default style): finger ${f(r.aimed.fingerDeg.median)} deg median, ${f(r.aimed.fingerDeg.max)} at most; fingertip speed spike ${f(r.aimed.speedSpike.median, 2)} median, ${f(r.aimed.speedSpike.max, 2)} at most`,
   );
   lines.push(
     '',

@@ -22,6 +22,7 @@ import {
   holdDriftM,
   maxJointStepM,
   segmentDistance,
+  speedSpikeRatio,
   torsoPenetrationM,
   waveSwings,
   wristTravelM,
@@ -47,6 +48,8 @@ export const DISTANCE_BANDS: [number, number][] = [
 /** The most targets a probe takes: each is a portrayal per style, kept in memory. */
 export const MAX_PROBE_TARGETS = 100_000;
 const PROBE_BATCH = 256;
+/** Targets the aim-corrected probe takes (the first of the random ones). */
+export const AIMED_TARGETS = 50;
 export const WAVE_EXAGGERATIONS = [0, 0.5, 1];
 export const DURATION_SCALES = [0.4, 1.5];
 /** A target this close to the torso's axis or the head is on the body, not something to point at. */
@@ -72,6 +75,14 @@ export interface PointingSummary {
   holdDriftCm: { median: number; max: number };
   /** Either hand's depth in the head at worst, centimetres. */
   handHeadPenetrationCm: number;
+}
+
+/** The same points with aim correction on: the finger at the hold, and the fingertip's spikes. */
+export interface AimedProbe {
+  targets: number;
+  fingerDeg: { median: number; max: number };
+  /** speedSpikeRatio over the reach and the release: median and largest. */
+  speedSpike: { median: number; max: number };
 }
 
 export interface PointingProbe extends PointingSummary {
@@ -106,6 +117,8 @@ export interface ProbeResult {
   pointing: PointingProbe[];
   /** Over every style and target. */
   pointingAll: PointingSummary;
+  /** The default point style at the first AIMED_TARGETS targets, aim correction on. */
+  aimed: AimedProbe;
   waves: WaveProbe[];
   durations: DurationProbe[];
 }
@@ -215,6 +228,34 @@ function summary(measures: PointMeasure[]): PointingSummary {
     },
     holdDriftCm: { median: median(drift), max: Math.max(...drift) },
     handHeadPenetrationCm: Math.max(...measures.map((m) => m.headCm)),
+  };
+}
+
+async function aimedProbe(
+  models: AgentModels,
+  rig: Rig,
+  targets: ProbeTarget[],
+  frames: number,
+): Promise<AimedProbe> {
+  const few = targets.slice(0, AIMED_TARGETS);
+  const m = models.manifest;
+  const style = m.styles.find((s) => s.name === m.defaultStyles.point) ?? m.styles[0];
+  const out = await portrayBatch(
+    models,
+    rig,
+    few.map(({ arm, target }) => ({
+      gesture: { type: 'point', arm, target } as Gesture,
+      frames,
+      style: style.vector,
+    })),
+    { poses: false, aimCorrection: true },
+  );
+  const deg = out.map((p, k) => fingerErrorDeg(p.positions, p.tips, few[k].target, few[k].arm));
+  const spike = out.map((p, k) => speedSpikeRatio(p.positions, p.tips, few[k].arm));
+  return {
+    targets: few.length,
+    fingerDeg: { median: median(deg), max: Math.max(...deg) },
+    speedSpike: { median: median(spike), max: Math.max(...spike) },
   };
 }
 
@@ -331,5 +372,12 @@ export async function probe(
       });
     }
 
-  return { seed, pointing, pointingAll: summary(all), waves, durations };
+  return {
+    seed,
+    pointing,
+    pointingAll: summary(all),
+    aimed: await aimedProbe(models, rig, targets, frames.point),
+    waves,
+    durations,
+  };
 }

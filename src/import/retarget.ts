@@ -159,7 +159,9 @@ export function mainAnimation(
   match: SkeletonMatch,
   name?: string,
 ): AnimationClip {
-  const moving = clips.filter((c) => c.duration >= MIN_ANIMATION_S && tracksOnSkeleton(c, match) > 0);
+  const moving = clips.filter(
+    (c) => c.duration >= MIN_ANIMATION_S && tracksOnSkeleton(c, match) > 0,
+  );
   const names = [...new Set(moving.map(animationName))];
   if (name !== undefined) {
     const chosen = moving.filter((c) => animationName(c) === name || c.name === name);

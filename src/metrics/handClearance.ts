@@ -130,3 +130,32 @@ export function wristTravelM(x: PositionSequence, arm: 'left' | 'right'): number
   }
   return hi >= lo ? hi - lo : 0;
 }
+
+/** Steps slower than this (metres a step) are the hand at rest: no spike is measured there. */
+export const SPIKE_FLOOR_M = 0.005;
+
+/**
+ * The fingertip's largest speed spike: over the steps t outside the hold whose speed
+ * |tip_t - tip_(t-1)| is at least SPIKE_FLOOR_M, the largest ratio of that speed to the mean of
+ * its neighbours' (t-1 and t+1). A smooth reach or release stays near 1; a correction that
+ * arrives or leaves within a step shows as a ratio of 2 or more.
+ */
+export function speedSpikeRatio(
+  x: PositionSequence,
+  tips: TipSequence,
+  arm: 'left' | 'right',
+): number {
+  checkFrames(x, tips, 'tips');
+  const [start, end] = holdFrames(x, arm);
+  const o = TIP_SIDE[arm] * 3;
+  const speed = (t: number) => dist(at(tips.data, t * 6 + o), at(tips.data, (t - 1) * 6 + o));
+  let most = 1;
+  for (let t = 2; t < x.frames - 1; t++) {
+    if (t > start && t < end) continue;
+    const v = speed(t);
+    if (v < SPIKE_FLOOR_M) continue;
+    const around = (speed(t - 1) + speed(t + 1)) / 2;
+    most = Math.max(most, v / Math.max(around, SPIKE_FLOOR_M / 2));
+  }
+  return most;
+}

@@ -5,6 +5,7 @@ import {
   handHeadPenetrationM,
   holdDriftM,
   holdFrames,
+  speedSpikeRatio,
   wristTravelM,
   HAND_RADIUS_M,
   HEAD_RADIUS_M,
@@ -90,6 +91,29 @@ describe('hand clearance', () => {
       hanging,
     ]);
     expect(holdDriftM(sinking.x, sinking.tips, 'right')).toBeCloseTo(0.1, 9);
+  });
+
+  it('a speed spike is a step much faster than its neighbours, outside the hold', () => {
+    const along = (zs: number[]) =>
+      frames(
+        zs.map((z) => ({
+          elbow: [-0.3, 0.2, 0] as P,
+          wrist: [-0.33, -0.05, z] as P,
+          index: [-0.34, -0.12, z] as P,
+          tip: [-0.34, -0.2, z] as P,
+        })),
+      );
+    // A reach that eases in and out (smoothstep over 20 steps), then holds.
+    const ease = (n: number) =>
+      Array.from(
+        { length: n },
+        (_, t) => Math.min(1, t / 20) ** 2 * (3 - 2 * Math.min(1, t / 20)) * 0.5,
+      );
+    const smooth = along(ease(30));
+    expect(speedSpikeRatio(smooth.x, smooth.tips, 'right')).toBeLessThan(1.3);
+    // The same with 6 cm arriving in one step mid-reach.
+    const hitch = along(ease(30).map((z, t) => z + (t >= 8 ? 0.06 : 0)));
+    expect(speedSpikeRatio(hitch.x, hitch.tips, 'right')).toBeGreaterThan(2);
   });
 
   it("a wave's wrist travel is its side-to-side range while the forearm is raised", () => {

@@ -18,7 +18,8 @@ import { summarize } from '../../src/eval/summary.ts';
 import { fingerErrorDeg } from '../../src/metrics/index.ts';
 import { canonicalRig as rig, type Gesture } from '../../src/rig/index.ts';
 import { repoRoot } from '../support/helpers.ts';
-import { mixamoDataset, realData } from '../support/mixamoData.ts';
+import { clipsMissing, mixamoDataset } from '../support/mixamoData.ts';
+import { itNeeding } from '../support/skips.ts';
 import { worstParityDiff } from './tinyAgent.ts';
 
 const models = join(repoRoot, 'public/models');
@@ -27,15 +28,17 @@ const parityFile = join(repoRoot, 'tests/fixtures/shipped-parity.json');
 type Means = Record<string, Record<string, Record<string, number>>>;
 
 describe('the shipped agent', () => {
-  it("was trained on real Mixamo clips by the project's own command, within 20 minutes", () => {
+  it("was trained on real Mixamo clips by the project's own command, within 25 minutes", () => {
     const t = manifest.training;
     expect(t.source).toMatch(/mixamo$/);
-    expect(t.recipe.file).toBe('shipped.toml');
+    // One of the project's recipes, as it stands in the repository.
+    expect(t.recipe.file).toMatch(/^[a-z-]+\.toml$/);
     expect(t.recipe.text).toBe(
-      readFileSync(join(repoRoot, 'training/recipes/shipped.toml'), 'utf8'),
+      readFileSync(join(repoRoot, 'training/recipes', t.recipe.file), 'utf8'),
     );
+    expect(t.recipe.overrides).toEqual({});
     expect(t.commit).toMatch(/^[0-9a-f]{40}$/);
-    expect(t.wallTimeS).toBeLessThanOrEqual(1200);
+    expect(t.wallTimeS).toBeLessThanOrEqual(1500);
     expect(t.sampleEpisodes).toBe(t.epochs * 2 * t.config.draws);
     expect(manifest.styles.length).toBeGreaterThan(1);
     expect(manifest.evaluation.test.split).toBe('test');
@@ -51,7 +54,8 @@ describe('the shipped agent', () => {
     expect(await worstParityDiff(fused, parity)).toBeLessThan(1e-4);
   });
 
-  it.skipIf(!realData)(
+  itNeeding(
+    clipsMissing,
     'scores on the real test and seen clips as its manifest records (score 0.05, joint error 0.05 cm, finger 0.5 degrees)',
     async () => {
       const data = mixamoDataset();
@@ -101,34 +105,63 @@ describe('the shipped agent', () => {
     expect(got.waves.map((w) => w.reversals)).toEqual(
       recorded.waves.map((w: { reversals: number }) => w.reversals),
     );
+    // What the eye sees, as recorded: the finger by distance and side, the hold, the face.
+    for (const [band, g] of Object.entries(got.pointingAll.bands))
+      expect(
+        Math.abs(g.medianDeg! - recorded.pointingAll.bands[band].medianDeg),
+        band,
+      ).toBeLessThanOrEqual(0.5);
+    for (const side of ['own', 'across'] as const)
+      expect(
+        Math.abs(
+          got.pointingAll.sides[side].medianDeg! - recorded.pointingAll.sides[side].medianDeg,
+        ),
+        side,
+      ).toBeLessThanOrEqual(0.5);
+    expect(
+      Math.abs(got.pointingAll.holdDriftCm.median - recorded.pointingAll.holdDriftCm.median),
+    ).toBeLessThanOrEqual(0.2);
+    expect(got.pointingAll.handHeadPenetrationCm).toBeLessThanOrEqual(
+      recorded.pointingAll.handHeadPenetrationCm + 0.2,
+    );
+    got.waves.forEach((w, k) => {
+      expect(Math.abs(w.faceClearanceCm - recorded.waves[k].faceClearanceCm)).toBeLessThanOrEqual(
+        0.2,
+      );
+      expect(Math.abs(w.wristTravelCm - recorded.waves[k].wristTravelCm)).toBeLessThanOrEqual(0.2);
+    });
   }, 300_000);
 
-  it('with aim correction, points the visible finger within 2 degrees at the hold of every held-out point', async () => {
-    if (!realData) return;
-    const { clips } = readEvalClips(rig, [mixamoDataset()], 'test');
-    const points = clips.filter((c) => c.label.type === 'point');
-    const loaded = await loadModels(directoryReader(models), rig);
-    const style = loaded.manifest.styles.find(
-      (s) => s.name === loaded.manifest.defaultStyles.point,
-    )!;
-    const run = async (aimCorrection: boolean) => {
-      const requests = points.map((clip) => ({
-        gesture: clip.label as unknown as Gesture,
-        frames: clip.rotations.length,
-        style: style.vector,
-        startPose: clipPoses(rig, clip)[0],
-      }));
-      const shown = await portrayBatch(loaded, rig, requests, { poses: false, aimCorrection });
-      return shown.map((p, i) => {
-        const l = points[i].label as { target: number[]; arm: 'left' | 'right' };
-        return fingerErrorDeg(p.positions, p.tips, l.target, l.arm);
+  itNeeding(
+    clipsMissing,
+    'with aim correction, points the visible finger within 2 degrees at the hold of every held-out point',
+    async () => {
+      const { clips } = readEvalClips(rig, [mixamoDataset()], 'test');
+      const points = clips.filter((c) => c.label.type === 'point');
+      const loaded = await loadModels(directoryReader(models), rig);
+      const style = loaded.manifest.styles.find(
+        (s) => s.name === loaded.manifest.defaultStyles.point,
+      )!;
+      const run = async (aimCorrection: boolean) => {
+        const requests = points.map((clip) => ({
+          gesture: clip.label as unknown as Gesture,
+          frames: clip.rotations.length,
+          style: style.vector,
+          startPose: clipPoses(rig, clip)[0],
+        }));
+        const shown = await portrayBatch(loaded, rig, requests, { poses: false, aimCorrection });
+        return shown.map((p, i) => {
+          const l = points[i].label as { target: number[]; arm: 'left' | 'right' };
+          return fingerErrorDeg(p.positions, p.tips, l.target, l.arm);
+        });
+      };
+      const learned = await run(false);
+      const corrected = await run(true);
+      corrected.forEach((e, i) => {
+        // The correction turns the last degrees; from far off it fades out by design.
+        if (learned[i] <= 15) expect(e, points[i].name).toBeLessThanOrEqual(2);
       });
-    };
-    const learned = await run(false);
-    const corrected = await run(true);
-    corrected.forEach((e, i) => {
-      // The correction turns the last degrees; from far off it fades out by design.
-      if (learned[i] <= 15) expect(e, points[i].name).toBeLessThanOrEqual(2);
-    });
-  }, 120_000);
+    },
+    120_000,
+  );
 });

@@ -54,6 +54,8 @@ def row(name: str, test: dict, seen: dict, probe: dict) -> list[str]:
         _fmt(a.get("handHeadPenetrationCm")),
         _fmt(min((w["faceClearanceCm"] for w in waves if "faceClearanceCm" in w), default=None)),
         _fmt(high / low if low and high is not None else None, 2),
+        _fmt(probe.get("aimed", {}).get("fingerDeg", {}).get("max"), 2),
+        _fmt(probe.get("aimed", {}).get("speedSpike", {}).get("max"), 2),
         str(min((w["reversals"] for w in waves), default="–")),
     ]
 
@@ -74,6 +76,8 @@ HEADER = [
     "hand in head (cm)",
     "least face clearance (cm)",
     "wave travel, exaggeration 1 over 0",
+    "aimed finger, worst (°)",
+    "aimed speed spike, worst",
     "fewest wave reversals",
 ]
 

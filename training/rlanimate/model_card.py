@@ -70,6 +70,14 @@ def probe_lines(probe: dict | None) -> list[str]:
             f"- The hold: the fingertip drifts {a['holdDriftCm']['median']:.1f} cm (median), "
             f"{a['holdDriftCm']['max']:.1f} cm at most; a hand in the head: {a['handHeadPenetrationCm']:.1f} cm at most.",
         ]
+    if "aimed" in probe:
+        m = probe["aimed"]
+        lines.append(
+            f"- With aim correction, at {m['targets']} of those targets in the default style: the finger "
+            f"{m['fingerDeg']['median']:.2f}° median, {m['fingerDeg']['max']:.2f}° at most at the hold; the fingertip's "
+            f"speed spike (a step's speed over its neighbours') {m['speedSpike']['median']:.2f} median, "
+            f"{m['speedSpike']['max']:.2f} at most."
+        )
     if probe["waves"] and "faceClearanceCm" in probe["waves"][0]:
         clear = min(probe["waves"], key=lambda w: w["faceClearanceCm"])
         travel = {}
