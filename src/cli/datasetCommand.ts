@@ -91,8 +91,8 @@ export async function datasetCommand(argv: string[]): Promise<string> {
       values.force,
     );
   } catch (e) {
-    const file = fileProblem(e);
-    throw new UsageError(file ? `--out: ${file}` : (e as Error).message);
+    const file = fileProblem(e, values.out);
+    throw new UsageError(file ? `--out ${values.out}: ${file}` : (e as Error).message);
   }
   // The contact sheets are drawn by the Python side (matplotlib), when its environment is there.
   let contactSheet: string[] | string =

@@ -1,12 +1,13 @@
 /**
  * The clips `rlanimate eval` scores and the training clips it compares with, from --clips: a
  * dataset folder (its index.json) gives the split asked for and its training clips; another
- * folder its *.json files (or those of its clips/ folder); a file itself. A clip that cannot be
+ * folder (an import's, say) its *.json files (or those of its clips/ folder); a file itself.
+ * JSON of another `format` (import-report.json) is skipped with a note; a clip that cannot be
  * scored is a UsageError naming its file.
  */
 import { existsSync, readdirSync, statSync } from 'node:fs';
 import { join } from 'node:path';
-import { clipPoses, type Clip } from '../data/clip.ts';
+import { CLIP_FORMAT, MAX_FRAMES, clipPoses, type Clip } from '../data/clip.ts';
 import { SG_WINDOW } from '../metrics/index.ts';
 import { gestureHead } from '../rig/objective.ts';
 import type { Rig } from '../rig/rig.ts';
@@ -22,9 +23,21 @@ export interface EvalClips {
   training: Clip[];
 }
 
-/** Reads and checks one clip file; every problem names the file. */
+/**
+ * Reads and checks one clip file; every problem names the file. Every frame is checked (a zero
+ * or non-unit rotation names its frame and joint), and one longer than the runtime portrays is
+ * refused.
+ */
 export function readClip(rig: Rig, file: string): Clip {
   const clip = readJsonFile(file, 'clip') as Clip;
+  return checkClip(rig, file, clip);
+}
+
+function checkClip(rig: Rig, file: string, clip: Clip): Clip {
+  if (Array.isArray(clip?.rotations) && clip.rotations.length > MAX_FRAMES)
+    throw new UsageError(
+      `${file}: ${clip.rotations.length} frames is more than the ${MAX_FRAMES} a gesture may have`,
+    );
   try {
     clipPoses(rig, clip, file);
     gestureHead(rig, clipGesture(clip));
@@ -37,6 +50,18 @@ export function readClip(rig: Rig, file: string): Clip {
       `${file}: ${clip.rotations.length} frames is too short to score (${SG_WINDOW} needed)`,
     );
   return clip;
+}
+
+/**
+ * A clip file's clip, or, for JSON of another `format` that the project writes beside its clips
+ * (an import report, a dataset's index), the note that it was skipped.
+ */
+function clipOrNote(rig: Rig, file: string): Clip | { note: string } {
+  const data = readJsonFile(file, 'clip') as { format?: unknown };
+  const format = data !== null && typeof data === 'object' ? data.format : undefined;
+  if (typeof format === 'string' && format !== CLIP_FORMAT)
+    return { note: `--clips: skipped ${file} (${format}, not a clip)` };
+  return checkClip(rig, file, data as Clip);
 }
 
 function datasetLists(index: string, split: Split): { clips: string[]; training: string[] } {
@@ -71,16 +96,22 @@ function filesOf(path: string, split: Split): { clips: string[]; training: strin
   return { clips, training: [] };
 }
 
-export function readEvalClips(rig: Rig, paths: readonly string[], split: Split): EvalClips {
-  const byFile = new Map<string, Clip>();
+/** `notes`: a line for each file skipped as not a clip, for stderr. */
+export function readEvalClips(
+  rig: Rig,
+  paths: readonly string[],
+  split: Split,
+): EvalClips & { notes: string[] } {
+  const byFile = new Map<string, Clip | { note: string }>();
   const read = (file: string) => {
-    let clip = byFile.get(file);
-    if (!clip) byFile.set(file, (clip = readClip(rig, file)));
-    return clip;
+    let got = byFile.get(file);
+    if (!got) byFile.set(file, (got = clipOrNote(rig, file)));
+    return got;
   };
+  const clipsOf = (files: string[]) => files.map(read).filter((c): c is Clip => !('note' in c));
   const lists = paths.map((p) => filesOf(p, split));
-  return {
-    clips: lists.flatMap((l) => l.clips.map(read)),
-    training: [...new Set(lists.flatMap((l) => l.training))].map(read),
-  };
+  const clips = clipsOf(lists.flatMap((l) => l.clips));
+  const training = clipsOf([...new Set(lists.flatMap((l) => l.training))]);
+  const notes = [...byFile.values()].flatMap((c) => ('note' in c ? [c.note] : []));
+  return { clips, training, notes };
 }

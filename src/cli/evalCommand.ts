@@ -14,11 +14,12 @@ import { commandLine } from './commandLine.ts';
 import { UsageError } from './errors.ts';
 import { readEvalClips, SPLITS, type Split } from './evalClips.ts';
 import { evalTables } from './evalTables.ts';
+import type { CommandResult } from './result.ts';
 
 export const evalUsage =
   'rlanimate eval --models DIR --clips DATASET|DIR|FILE... [--split test|seen|train|all] [--baselines] [--json]';
 
-export async function evalCommand(argv: string[]): Promise<string> {
+export async function evalCommand(argv: string[]): Promise<CommandResult> {
   const { values, positionals } = parseArgs({
     args: argv,
     options: {
@@ -37,7 +38,7 @@ export async function evalCommand(argv: string[]): Promise<string> {
   if (!SPLITS.includes(split))
     throw new UsageError(`--split must be test, seen, train or all, not '${values.split}'`);
   const rig = canonicalRig;
-  const { clips, training } = readEvalClips(rig, paths, split);
+  const { clips, training, notes } = readEvalClips(rig, paths, split);
   if (clips.length === 0) throw new UsageError(`--clips: no clips in the ${split} split`);
   if (values.baselines && training.length === 0)
     throw new UsageError(
@@ -57,15 +58,16 @@ export async function evalCommand(argv: string[]): Promise<string> {
     baselines: values.baselines,
   });
   const means = summarize(result.perClip, result.portrayals);
-  if (values.json)
-    return JSON.stringify({
-      split,
-      command: commandLine('eval', argv),
-      models: values.models,
-      clips: paths,
-      portrayals: result.portrayals,
-      means,
-      perClip: result.perClip,
-    });
-  return evalTables(means, result.perClip, result.portrayals);
+  const output = values.json
+    ? JSON.stringify({
+        split,
+        command: commandLine('eval', argv),
+        models: values.models,
+        clips: paths,
+        portrayals: result.portrayals,
+        means,
+        perClip: result.perClip,
+      })
+    : evalTables(means, result.perClip, result.portrayals);
+  return { output, code: 0, notes };
 }

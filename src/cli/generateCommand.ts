@@ -1,5 +1,5 @@
 import { strictNumber } from './strictNumber.ts';
-import { existsSync, renameSync, statSync, writeFileSync } from 'node:fs';
+import { existsSync, statSync } from 'node:fs';
 import { dirname } from 'node:path';
 import { parseArgs } from 'node:util';
 import { portrayBatch } from '../agent/batchPortrayer.ts';
@@ -8,13 +8,14 @@ import { defaultFrames } from '../agent/manifest.ts';
 import { directoryReader } from '../agent/nodeReader.ts';
 import { loadModels, type AgentModels } from '../agent/sessions.ts';
 import { StyleTable } from '../agent/styles.ts';
-import { makeClip } from '../data/clip.ts';
+import { MAX_FRAMES, makeClip } from '../data/clip.ts';
 import { toBvh } from '../export/bvh.ts';
 import { gestureToGlb } from '../export/gltf.ts';
 import { canonicalRig } from '../rig/index.ts';
 import { gestureHead, type Arm, type Gesture } from '../rig/objective.ts';
 import { DEFAULT_MODELS_DIR } from './defaultModelsDir.ts';
-import { UsageError } from './errors.ts';
+import { writeFileAtomic } from '../io/atomicWrite.ts';
+import { UsageError, fileProblem } from './errors.ts';
 import { parseVector3 } from './readJson.ts';
 
 export const generateUsage =
@@ -80,8 +81,10 @@ export async function generateCommand(argv: string[]): Promise<string> {
     }
     gestureHead(rig, gesture); // the gesture's own checks, named as such
     style = new StyleTable(m.sizes.style, m.styles, m.defaultStyles).vector(type, styleName);
-    if (!Number.isInteger(frames) || frames < 2 || frames > 3000)
-      throw new UsageError(`--frames must be an integer from 2 to 3000, not ${values.frames}`);
+    if (!Number.isInteger(frames) || frames < 2 || frames > MAX_FRAMES)
+      throw new UsageError(
+        `--frames must be an integer from 2 to ${MAX_FRAMES}, not ${values.frames}`,
+      );
   } catch (e) {
     throw new UsageError((e as Error).message);
   }
@@ -119,13 +122,12 @@ export async function generateCommand(argv: string[]): Promise<string> {
               styleGroup: 'agent',
             }),
           );
-  const tmp = `${values.out}.tmp`;
   try {
-    writeFileSync(tmp, text);
-    renameSync(tmp, values.out);
+    writeFileAtomic(values.out, text);
   } catch (e) {
+    const problem = fileProblem(e, values.out);
     throw new UsageError(
-      `--out ${values.out}: cannot write it (${(e as NodeJS.ErrnoException).code ?? e})`,
+      `--out ${values.out}: ${problem ?? `cannot write it (${(e as NodeJS.ErrnoException).code ?? e})`}`,
     );
   }
   return JSON.stringify({ out: values.out, frames: poses.length, label, style: styleName });

@@ -1,4 +1,4 @@
-import { mkdirSync, renameSync, writeFileSync } from 'node:fs';
+import { mkdirSync, rmSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseArgs } from 'node:util';
 import {
@@ -10,15 +10,37 @@ import {
 } from '../import/importBatch.ts';
 import { listMotionFiles, readSource } from '../import/sourceFiles.ts';
 import { canonicalRig } from '../rig/index.ts';
-import { UsageError } from './errors.ts';
+import { writeFilesAtomic, type OutputFile } from '../io/atomicWrite.ts';
+import { UsageError, fileProblem } from './errors.ts';
 import type { CommandResult } from './result.ts';
 
 export const importUsage =
   'rlanimate import FILES|DIRS... --out DIR [--type point|wave] [--animation NAME] [--json]';
 
+/** The `format` of import-report.json, by which a reader of DIR tells it from the clips. */
+export const IMPORT_REPORT_FORMAT = 'rlanimate-import-report';
+
 /**
- * Imports FBX/GLB files to clips in DIR and reports each file. Every clip is written to a
- * temporary name and renamed, so DIR never holds half a clip; exit code 1 if any file failed.
+ * The clips and the report into `out`, all or none (writeFilesAtomic): a failure puts back every
+ * file it would have replaced and removes the folders it made, so DIR is as it was. DIR is not
+ * built whole and renamed, as a dataset is: it may hold earlier imports, which stay.
+ */
+function writeImport(out: string, files: OutputFile[]): void {
+  let made: string | undefined;
+  try {
+    made = mkdirSync(out, { recursive: true });
+    writeFilesAtomic(files);
+  } catch (e) {
+    if (made) rmSync(made, { recursive: true, force: true });
+    const problem = fileProblem(e, out);
+    if (problem) throw new UsageError(`--out ${out}: ${problem}; nothing was written`);
+    throw e;
+  }
+}
+
+/**
+ * Imports FBX/GLB files to clips in DIR and reports each file in DIR/import-report.json; the
+ * clips and the report are written together or not at all. Exit code 1 if any file failed.
  */
 export async function importCommand(argv: string[]): Promise<CommandResult> {
   const { values, positionals } = parseArgs({
@@ -53,14 +75,8 @@ export async function importCommand(argv: string[]): Promise<CommandResult> {
     values.animation,
   );
   result.rejected.unshift(...unreadable);
-  mkdirSync(values.out, { recursive: true });
-  for (const c of result.imported) {
-    const dest = join(values.out, `${c.clip.name}.json`);
-    const tmp = `${dest}.tmp-${process.pid}`;
-    writeFileSync(tmp, JSON.stringify(c.clip));
-    renameSync(tmp, dest);
-  }
   const report = {
+    format: IMPORT_REPORT_FORMAT,
     imported: result.imported.map((c) => ({
       file: c.clip.provenance.source,
       clip: `${c.clip.name}.json`,
@@ -74,9 +90,14 @@ export async function importCommand(argv: string[]): Promise<CommandResult> {
     rejected: result.rejected,
     nearCopies: nearCopyReport(result.groups),
   };
-  const reportPath = join(values.out, 'import-report.json');
-  writeFileSync(`${reportPath}.tmp-${process.pid}`, JSON.stringify(report, null, 1) + '\n');
-  renameSync(`${reportPath}.tmp-${process.pid}`, reportPath);
+  const out = values.out;
+  writeImport(out, [
+    ...result.imported.map((c) => ({
+      path: join(out, `${c.clip.name}.json`),
+      data: JSON.stringify(c.clip),
+    })),
+    { path: join(out, 'import-report.json'), data: JSON.stringify(report, null, 1) + '\n' },
+  ]);
   const output = values.json ? JSON.stringify(report) : reportLines(result).join('\n');
   return { output, code: result.rejected.length ? 1 : 0 };
 }

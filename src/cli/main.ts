@@ -90,6 +90,7 @@ export async function run(
   try {
     const result = await command(joinNegativeNumbers(rest));
     if (isCommandResult(result)) {
+      for (const note of result.notes ?? []) err.write(`rlanimate ${name}: ${note}\n`);
       out.write(result.output + '\n');
       return result.code;
     }

@@ -2,6 +2,8 @@
 export interface CommandResult {
   output: string;
   code: number;
+  /** Lines for stderr beside the output: what was skipped, and why. */
+  notes?: string[];
 }
 
 export function isCommandResult(x: unknown): x is CommandResult {

@@ -10,6 +10,10 @@ import type { Rig } from '../rig/rig.ts';
 
 export const CLIP_FORMAT = 'rlanimate-clip';
 export const CLIP_VERSION = 1;
+/** The most frames a gesture may have: the runtime portrays (and eval scores) no longer one. */
+export const MAX_FRAMES = 3000;
+/** How far from 1 a rotation's norm may be (the clip's 7 decimals are well within it). */
+const UNIT_TOLERANCE = 1e-3;
 
 /**
  * How an imported wave's exaggeration was measured, so a reader can recompute it
@@ -119,6 +123,12 @@ export function clipPoses(rig: Rig, clip: unknown, name = 'clip'): Float64Array[
     frame.forEach((q, j) => {
       if (!Array.isArray(q) || q.length !== 4 || !q.every(Number.isFinite))
         throw new Error(`${name}: frame ${t} joint ${j} is not a finite quaternion`);
+      // Renormalised below for the clip's rounding only: a zero or scaled rotation is a fault.
+      const norm = Math.hypot(q[0], q[1], q[2], q[3]);
+      if (!(Math.abs(norm - 1) <= UNIT_TOLERANCE))
+        throw new Error(
+          `${name}: frame ${t} joint ${j} (${rig.joints[j]}) is not a unit quaternion [w, x, y, z] (its norm is ${norm})`,
+        );
       pose.set(q, j * 4);
       normalize(pose, j * 4, pose, j * 4);
     });

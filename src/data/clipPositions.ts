@@ -7,7 +7,7 @@ import { describeLocalPose } from '../rig/description.ts';
 import type { Rig } from '../rig/rig.ts';
 import { clipPoses, type Clip } from './clip.ts';
 
-/** Positions of the 10 description joints, frame by frame, from descriptions [42] per frame. */
+/** Positions of the description joints, frame by frame, from descriptions [DESCRIPTION_SIZE] per frame. */
 export function positionsFromDescriptions(descriptions: ArrayLike<number>[]): PositionSequence {
   const data = new Float64Array(descriptions.length * 30);
   descriptions.forEach((d, t) => {

@@ -1,10 +1,11 @@
 /**
- * Writes a dataset folder: clips/, index.json and summary.json. The folder is built beside
- * its destination and renamed into place, so a failure never leaves half a dataset, and an
- * existing dataset is only replaced when asked to.
+ * Writes a dataset folder: clips/, index.json and summary.json. The folder is built whole beside
+ * its destination and renamed into place (writeFolderAtomic), so a failure never leaves half a
+ * dataset, and an existing dataset is only replaced when asked to.
  */
-import { existsSync, mkdirSync, renameSync, rmSync, writeFileSync } from 'node:fs';
-import { dirname, join, resolve } from 'node:path';
+import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { writeFolderAtomic } from '../io/atomicWrite.ts';
 import type { Dataset, DatasetSummary } from './dataset.ts';
 
 export interface DatasetIndex {
@@ -25,16 +26,12 @@ export function writeDataset(
   summary: DatasetSummary,
   replace = false,
 ): void {
-  const dest = resolve(out);
-  if (existsSync(dest) && !replace)
+  if (existsSync(out) && !replace)
     throw new Error(`${out} already exists; pass --force to replace it`);
-  mkdirSync(dirname(dest), { recursive: true });
-  const tmp = `${dest}.tmp-${process.pid}`;
-  rmSync(tmp, { recursive: true, force: true });
-  try {
-    mkdirSync(join(tmp, 'clips'), { recursive: true });
+  writeFolderAtomic(out, (folder) => {
+    mkdirSync(join(folder, 'clips'));
     for (const clip of [...data.train, ...data.test])
-      writeFileSync(join(tmp, 'clips', `${clip.name}.json`), JSON.stringify(clip));
+      writeFileSync(join(folder, 'clips', `${clip.name}.json`), JSON.stringify(clip));
     const index: DatasetIndex = {
       format: 'rlanimate-dataset',
       version: 1,
@@ -43,14 +40,7 @@ export function writeDataset(
       test: data.test.map((c) => `clips/${c.name}.json`),
       seen: data.seen.map((n) => `clips/${n}.json`),
     };
-    writeFileSync(join(tmp, 'index.json'), JSON.stringify(index, null, 1) + '\n');
-    writeFileSync(join(tmp, 'summary.json'), JSON.stringify(summary, null, 1) + '\n');
-    const old = `${dest}.old-${process.pid}`;
-    if (existsSync(dest)) renameSync(dest, old);
-    renameSync(tmp, dest);
-    rmSync(old, { recursive: true, force: true });
-  } catch (e) {
-    rmSync(tmp, { recursive: true, force: true });
-    throw e;
-  }
+    writeFileSync(join(folder, 'index.json'), JSON.stringify(index, null, 1) + '\n');
+    writeFileSync(join(folder, 'summary.json'), JSON.stringify(summary, null, 1) + '\n');
+  });
 }

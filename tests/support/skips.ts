@@ -37,3 +37,27 @@ export function itNeeding(
     it.skip(`${name} (skipped: ${reason})`, body, timeout);
   }
 }
+
+/**
+ * Why this machine cannot stage a case that needs a folder's permissions to stop a write: root
+ * writes through them. A skip no setting lifts, so CI skips it too (`itPossible`).
+ */
+export const permissionsIgnored: string | null =
+  process.getuid?.() === 0 ? "runs as root, whom a folder's permissions do not stop" : null;
+
+/**
+ * `it`, skipped with `impossible` as its reason where that names what this machine cannot stage
+ * (`permissionsIgnored`); unlike `itNeeding`, CI skips it too: nothing it could provide helps.
+ */
+export function itPossible(
+  impossible: string | null,
+  name: string,
+  body: () => unknown,
+  timeout?: number,
+): void {
+  if (impossible === null) it(name, body, timeout);
+  else {
+    console.warn(`skipping '${name}': ${impossible}`);
+    it.skip(`${name} (skipped: ${impossible})`, body, timeout);
+  }
+}

@@ -17,6 +17,7 @@ import torch  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 from . import metrics  # noqa: E402
+from .atomic import atomic_write  # noqa: E402
 from .clips import Clip, Dataset, load_dataset  # noqa: E402
 from .description import description, joint_positions  # noqa: E402
 from .fk import fk  # noqa: E402
@@ -113,9 +114,7 @@ def contact_sheet(
     )
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(".tmp.png")
-    fig.savefig(tmp, dpi=90)
-    tmp.replace(out)
+    atomic_write(out, lambda tmp: fig.savefig(tmp, dpi=90))
     plt.close(fig)
     return out
 

@@ -14,6 +14,7 @@ import torch
 from scipy.signal import savgol_filter
 
 from . import metrics, objective, quat
+from .atomic import atomic_write
 from .codec import default_codec, pose_from_action
 from .description import description_from_local
 from .fk import fk
@@ -38,9 +39,7 @@ def _round(x: object, digits: int = 12) -> object:
 def _write(name: str, data: dict) -> None:
     FIXTURES.mkdir(parents=True, exist_ok=True)
     path = FIXTURES / name
-    tmp = path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(_round(data), separators=(",", ":")) + "\n")
-    tmp.replace(path)
+    atomic_write(path, json.dumps(_round(data), separators=(",", ":")) + "\n")
 
 
 def _random_quats(g: torch.Generator, n: int) -> torch.Tensor:

@@ -19,6 +19,8 @@ import json
 import math
 from pathlib import Path
 
+from .atomic import atomic_write
+
 H = 1.75  # standing height, metres
 
 # Absolute T-pose joint heights and segment lengths, as fractions of H (Winter, Fig. 4.1).
@@ -206,7 +208,7 @@ def render(rig: dict) -> str:
 
 
 def main() -> None:
-    RIG_PATH.write_text(render(build()))
+    atomic_write(RIG_PATH, render(build()))
     print(f"wrote {RIG_PATH}")
 
 
