@@ -5,7 +5,7 @@
  * command line's generate and eval. portrayPositions gives the metric joints alone, for fitting
  * styles (agent/fitStyle.ts). Deterministic: zero noise and the Beta's mean.
  */
-import { setActionJoints, type ActionCodec } from '../rig/codec.ts';
+import { ACTION_SIZE, setActionJoints, type ActionCodec } from '../rig/codec.ts';
 import { gestureCues } from '../rig/cues.ts';
 import { fkClosure, fkJoints, createPoseBuffers } from '../rig/fk.ts';
 import { gestureHead, type Gesture } from '../rig/objective.ts';
@@ -148,8 +148,8 @@ async function runRequests(
 
 /** Steps one batch of rows to the end of its longest gesture. */
 class BatchRunner {
-  private readonly action = new Float64Array(45);
-  private readonly start = new Float32Array(45);
+  private readonly action = new Float64Array(ACTION_SIZE);
+  private readonly start = new Float32Array(ACTION_SIZE);
   private readonly cues = new Float64Array(2);
   private readonly pose: Float64Array;
   private readonly fk;
@@ -199,7 +199,7 @@ class BatchRunner {
     const s = this.stepper;
     const alpha = s.alpha(i),
       beta = s.beta(i);
-    for (let k = 0; k < 45; k++) this.action[k] = alpha[k] / (alpha[k] + beta[k]);
+    for (let k = 0; k < ACTION_SIZE; k++) this.action[k] = alpha[k] / (alpha[k] + beta[k]);
     s.carry(i, this.action);
     const { gesture, frames } = row.request;
     if (this.layers) this.layers.compose(row.stance, this.action, gesture, t / frames, this.pose);

@@ -3,6 +3,7 @@
  * over the gesture and fed with the objective at every step, in the order of agent.json's
  * `condition.layout`.
  */
+import { ACTION_SIZE } from '../rig/codec.ts';
 import { CUE_SIZE } from '../rig/cues.ts';
 import type { AgentManifest } from './manifest.ts';
 
@@ -23,7 +24,7 @@ export class ConditionLayout {
     this.styleSize = manifest.sizes.style;
   }
 
-  /** Writes c from a style vector, a start action [45] (clamped here to [0, 1]) and the cues [2]. */
+  /** Writes c from a style vector, a start action [ACTION_SIZE] (clamped here to [0, 1]) and the cues [2]. */
   write(
     out: Float32Array,
     style: ArrayLike<number>,
@@ -31,13 +32,14 @@ export class ConditionLayout {
     cues: ArrayLike<number>,
   ): void {
     for (let k = 0; k < this.styleSize; k++) out[this.at.style + k] = style[k];
-    for (let k = 0; k < 45; k++) out[this.at.start + k] = Math.min(1, Math.max(0, start[k]));
+    for (let k = 0; k < ACTION_SIZE; k++)
+      out[this.at.start + k] = Math.min(1, Math.max(0, start[k]));
     for (let k = 0; k < CUE_SIZE; k++) out[this.at.cues + k] = cues[k];
   }
 
   /** The start action inside a condition row (a view). */
   start(condition: Float32Array): Float32Array {
-    return condition.subarray(this.at.start, this.at.start + 45);
+    return condition.subarray(this.at.start, this.at.start + ACTION_SIZE);
   }
 
   /** The style vector inside a condition row (a view). */

@@ -9,7 +9,7 @@ import type { Clip } from '../data/clip.ts';
 import { clipPoses } from '../data/clip.ts';
 import { SeededRandom } from '../data/random.ts';
 import { score } from '../metrics/metrics.ts';
-import { describeLocalPose } from '../rig/description.ts';
+import { DESCRIPTION_SIZE, describeLocalPose } from '../rig/description.ts';
 import type { Gesture } from '../rig/objective.ts';
 import type { Rig } from '../rig/rig.ts';
 import { portrayPositions } from './batchPortrayer.ts';
@@ -70,7 +70,7 @@ export async function fitStyle(
       : { type: 'wave', exaggeration: l.exaggeration, arm: l.arm };
   const frames = poses.length;
   const reference = { frames, data: new Float64Array(frames * 30) };
-  const d = new Float64Array(42);
+  const d = new Float64Array(DESCRIPTION_SIZE);
   poses.forEach((pose, t) => {
     describeLocalPose(rig, pose, d);
     reference.data.set(d.subarray(12), t * 30);

@@ -3,9 +3,9 @@
  * A gesture starts from the agent's current pose (or from a pose the caller gives), with the
  * models' recurrent state reset; the pool steps it (agent/pool.ts).
  */
-import type { ActionCodec } from '../rig/codec.ts';
+import { ACTION_SIZE, type ActionCodec } from '../rig/codec.ts';
 import { gestureCues } from '../rig/cues.ts';
-import { describeLocalPose } from '../rig/description.ts';
+import { DESCRIPTION_SIZE, describeLocalPose } from '../rig/description.ts';
 import { gestureHead, pointDirection, type Arm, type Gesture } from '../rig/objective.ts';
 import { blendPoses } from '../rig/pose.ts';
 import type { Rig } from '../rig/rig.ts';
@@ -127,8 +127,8 @@ export class GestureAgent {
   readonly pose: Float64Array;
   /** What a binding shows: between the last two stepped poses, by the time into the next step (pool.update). */
   readonly displayPose: Float64Array;
-  /** The real description d' [42] of `pose`. */
-  readonly description = new Float64Array(42);
+  /** The real description d' [DESCRIPTION_SIZE] of `pose`. */
+  readonly description = new Float64Array(DESCRIPTION_SIZE);
   /** The pose the joints outside the action are taken from: restPose, or the last start pose given. */
   readonly stance: Float64Array;
   /** The current gesture's condition row c [C]. */
@@ -145,7 +145,7 @@ export class GestureAgent {
   private previousHeading = 0;
   private turn: Turn | null = null;
   private readonly previousPose: Float64Array;
-  private readonly start = new Float32Array(45);
+  private readonly start = new Float32Array(ACTION_SIZE);
   /** The active gesture has not been stepped yet: its start and condition are still to be taken. */
   private fresh = false;
   private queue: Pending[] = [];

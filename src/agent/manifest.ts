@@ -3,8 +3,10 @@
  * the rig this library runs on, against the cue definitions it computes, and against the models'
  * own input and output names and shapes.
  */
-import { createCodec, type ActionCodec } from '../rig/codec.ts';
+import { ACTION_JOINT_COUNT, ACTION_SIZE, createCodec, type ActionCodec } from '../rig/codec.ts';
 import { CUE_SIZE, MAX_NEARNESS, NEAR_M, TEMPO_FRAMES } from '../rig/cues.ts';
+import { DESCRIPTION_SIZE } from '../rig/description.ts';
+import { OBJECTIVE_SIZE } from '../rig/objective.ts';
 import type { Rig } from '../rig/rig.ts';
 import type { RowPart } from './batchRows.ts';
 import type { HandShapesFile } from './handShape.ts';
@@ -128,8 +130,15 @@ export function checkManifest(value: unknown, rig: Rig): AgentManifest {
       `trained for rig ${String(m.rigSha256).slice(0, 12)}, but this library's rig is ${rig.sha256.slice(0, 12)}`,
     );
   const s = m.sizes;
-  if (!s || s.objective !== 6 || s.description !== 42 || s.action !== 45)
-    fail('sizes must be objective 6, description 42, action 45');
+  if (
+    !s ||
+    s.objective !== OBJECTIVE_SIZE ||
+    s.description !== DESCRIPTION_SIZE ||
+    s.action !== ACTION_SIZE
+  )
+    fail(
+      `sizes must be the rig's layout: objective ${OBJECTIVE_SIZE}, description ${DESCRIPTION_SIZE}, action ${ACTION_SIZE}`,
+    );
   for (const k of ['h', 'g', 'z'] as const)
     if (!Number.isInteger(s![k]) || s![k] < 1) fail(`size ${k} must be a positive integer`);
   for (const k of ['condition', 'style'] as const)
@@ -137,8 +146,9 @@ export function checkManifest(value: unknown, rig: Rig): AgentManifest {
   if (m.posteriorInput !== 'portrayal' && m.posteriorInput !== 'previous-real-description')
     fail(`unknown posteriorInput ${JSON.stringify(m.posteriorInput)}`);
   const c = m.codec;
-  if (!c || c.joints?.length !== 15 || c.neutral?.length !== 15 || c.ranges?.length !== 45)
-    fail('the codec must list 15 joints, 15 neutral rotations and 45 ranges');
+  const k = ACTION_JOINT_COUNT;
+  if (!c || c.joints?.length !== k || c.neutral?.length !== k || c.ranges?.length !== ACTION_SIZE)
+    fail(`the codec must list ${k} joints, ${k} neutral rotations and ${ACTION_SIZE} ranges`);
   c!.joints.forEach((name) => {
     if (!rig.joints.includes(name)) fail(`codec joint '${name}' is not in the rig`);
   });
@@ -152,11 +162,11 @@ export function checkManifest(value: unknown, rig: Rig): AgentManifest {
     ['behaviour.h_prev', s!.h],
     ['behaviour.g_prev', s!.g],
     ['behaviour.z_prev', s!.z],
-    ['behaviour.action_prev', 45],
+    ['behaviour.action_prev', ACTION_SIZE],
     ['behaviour.condition', s!.condition],
     ['portrayal.condition', s!.condition],
-    ['portrayal.description', 42],
-    ['animation.start', 45],
+    ['portrayal.description', DESCRIPTION_SIZE],
+    ['animation.start', ACTION_SIZE],
   ] as const) {
     if (declared[key] !== size) fail(`${key} has ${declared[key]} features but sizes say ${size}`);
   }
@@ -201,7 +211,7 @@ function checkCondition(m: AgentManifest): void {
   if (!Array.isArray(layout)) fail('condition.layout is missing');
   const want: Record<ConditionPartName, number> = {
     style: m.sizes.style,
-    start: 45,
+    start: ACTION_SIZE,
     cues: CUE_SIZE,
   };
   const names = layout.map((p) => p?.name);
@@ -316,10 +326,10 @@ export function tensorSizes(m: AgentManifest): Record<string, number> {
 export function stepParts(m: AgentManifest): { state: RowPart[]; next: RowPart[] } {
   const { h, g, z, condition } = m.sizes;
   const size: Record<string, number> = {
-    objective: 6,
+    objective: OBJECTIVE_SIZE,
     condition,
-    description: 42,
-    action_prev: 45,
+    description: DESCRIPTION_SIZE,
+    action_prev: ACTION_SIZE,
     h_prev: h,
     g_prev: g,
     z_prev: z,
@@ -327,8 +337,8 @@ export function stepParts(m: AgentManifest): { state: RowPart[]; next: RowPart[]
     h,
     g,
     z,
-    alpha: 45,
-    beta: 45,
+    alpha: ACTION_SIZE,
+    beta: ACTION_SIZE,
   };
   const portrayal = m.posteriorInput === 'portrayal';
   const parts = (names: string[]) => names.map((name) => ({ name, size: size[name] }));

@@ -9,8 +9,8 @@
  * its action a_t the inputs of step t + 1.
  */
 import * as ort from 'onnxruntime-web/wasm';
-import { poseFromAction, type ActionCodec } from '../rig/codec.ts';
-import { createDescriber } from '../rig/description.ts';
+import { ACTION_SIZE, poseFromAction, type ActionCodec } from '../rig/codec.ts';
+import { DESCRIPTION_SIZE, createDescriber } from '../rig/description.ts';
 import { createPoseBuffers, type PoseBuffers } from '../rig/fk.ts';
 import type { Vec } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
@@ -41,7 +41,7 @@ export class ModelStepper {
   private readonly portrayalFeeds: Record<string, ort.Tensor> | null;
   private readonly behaviourFeeds: Record<string, ort.Tensor> | null;
   private readonly learnedPose: Float64Array;
-  private readonly learnedDescription = new Float64Array(42);
+  private readonly learnedDescription = new Float64Array(DESCRIPTION_SIZE);
   private readonly fk: PoseBuffers;
   private readonly describe: ReturnType<typeof createDescriber>;
 
@@ -73,8 +73,8 @@ export class ModelStepper {
       ? null
       : {
           ...Object.fromEntries(layout.state.map((p) => [p.name, tensor(p.size)])),
-          ...(this.feedsDescription ? {} : { description: tensor(42) }),
-          start: tensor(45),
+          ...(this.feedsDescription ? {} : { description: tensor(DESCRIPTION_SIZE) }),
+          start: tensor(ACTION_SIZE),
         };
     const feedsOf = (names: readonly string[]) =>
       this.threeFeeds && Object.fromEntries(names.map((n) => [n, this.threeFeeds![n]]));
@@ -90,7 +90,7 @@ export class ModelStepper {
     return this.threeFeeds === null;
   }
 
-  /** Row i's objective o_t [6] (a view: write it before run()). */
+  /** Row i's objective o_t [OBJECTIVE_SIZE] (a view: write it before run()). */
   objective(i: number): Float32Array {
     return this.state.row('objective', i);
   }
@@ -105,7 +105,7 @@ export class ModelStepper {
     return this.state.row('noise', i);
   }
 
-  /** After run(): row i's Beta parameters [45] each (views). */
+  /** After run(): row i's Beta parameters [ACTION_SIZE] each (views). */
   alpha(i: number): Float32Array {
     return this.next.row('alpha', i);
   }
@@ -114,13 +114,13 @@ export class ModelStepper {
     return this.next.row('beta', i);
   }
 
-  /** Row i at the start of a gesture: h, g, z zero and a_{-1} the start action [45]. */
+  /** Row i at the start of a gesture: h, g, z zero and a_{-1} the start action [ACTION_SIZE]. */
   reset(i: number, start: Vec): void {
     for (const [, prev] of RECURRENT) this.state.row(prev, i).fill(0);
     this.setAction(i, start);
   }
 
-  /** After run(): row i's outputs and its action a_t [45] become its inputs for the next step. */
+  /** After run(): row i's outputs and its action a_t [ACTION_SIZE] become its inputs for the next step. */
   carry(i: number, action: Vec): void {
     for (const [out, prev] of RECURRENT) this.state.row(prev, i).set(this.next.row(out, i));
     this.setAction(i, action);
@@ -128,7 +128,7 @@ export class ModelStepper {
 
   private setAction(i: number, action: Vec): void {
     const prev = this.state.row('action_prev', i);
-    for (let k = 0; k < 45; k++) prev[k] = action[k];
+    for (let k = 0; k < ACTION_SIZE; k++) prev[k] = action[k];
     if (!this.feedsDescription) return;
     // The real description d' of the action's pose, neutral outside the action (as training's FK).
     poseFromAction(this.rig, this.codec, action, this.learnedPose);
@@ -152,7 +152,7 @@ export class ModelStepper {
     }
     const start = feeds.start.data as Float32Array;
     for (let i = 0; i < this.rows; i++)
-      start.set(this.condition.start(this.state.row('condition', i)), i * 45);
+      start.set(this.condition.start(this.state.row('condition', i)), i * ACTION_SIZE);
     const s = this.models.sessions!;
     const take = (t: ort.Tensor, name: string) => {
       const src = t.data as Float32Array;

@@ -7,7 +7,8 @@
  * 30 Hz: `update(seconds)` runs the steps a display's time owes, and each agent's `displayPose`
  * interpolates between its last two stepped poses.
  */
-import { type ActionCodec } from '../rig/codec.ts';
+import { ACTION_SIZE, type ActionCodec } from '../rig/codec.ts';
+import { DESCRIPTION_SIZE } from '../rig/description.ts';
 import type { Rig } from '../rig/rig.ts';
 import { ConditionLayout } from './condition.ts';
 import { GestureAgent, type AgentHost } from './gestureAgent.ts';
@@ -55,9 +56,9 @@ export class AgentPool implements AgentHost {
   readonly movingJoints: Int32Array;
   private readonly clock: StepClock;
   private readonly n: number;
-  /** The latest actions [N * 45]. */
+  /** The latest actions [N * ACTION_SIZE]. */
   private readonly actions: Float32Array;
-  private readonly start = new Float32Array(45);
+  private readonly start = new Float32Array(ACTION_SIZE);
   private readonly batch: BatchWriter;
   /** The agents the step in progress runs (reused: a step allocates no list). */
   private readonly stepping: GestureAgent[] = [];
@@ -87,7 +88,7 @@ export class AgentPool implements AgentHost {
     this.restPose = restPoseOf(m, rig);
     this.movingJoints = engine.movingJoints;
     this.clock = new StepClock(1 / m.fps, options.maxStepsPerUpdate ?? 8);
-    this.actions = new Float32Array(this.n * 45);
+    this.actions = new Float32Array(this.n * ACTION_SIZE);
     this.batch = new BatchWriter(this.n, this.conditionLayout.size, this.restPose.length);
     this.defaultFrames = defaultFrames(m);
     this.agents = Array.from(
@@ -163,15 +164,17 @@ export class AgentPool implements AgentHost {
 
   /**
    * The models' recurrent state of agent i back to the start of a gesture from `start` (an
-   * action [45], clamped to [0, 1]; the encoding of the agent's pose when omitted). Gestures do
+   * action [ACTION_SIZE], clamped to [0, 1]; the encoding of the agent's pose when omitted). Gestures do
    * this themselves; it is for replaying recorded steps with stepObjectives.
    */
   resetState(i: number, start?: ArrayLike<number>): void {
     if (start === undefined) startAction(this.codec, this.agents[i].pose, this.start);
     else {
-      if (start.length !== 45)
-        throw new Error(`resetState: a start action has 45 numbers, not ${start.length}`);
-      for (let k = 0; k < 45; k++) this.start[k] = Math.min(1, Math.max(0, start[k]));
+      if (start.length !== ACTION_SIZE)
+        throw new Error(
+          `resetState: a start action has ${ACTION_SIZE} numbers, not ${start.length}`,
+        );
+      for (let k = 0; k < ACTION_SIZE; k++) this.start[k] = Math.min(1, Math.max(0, start[k]));
     }
     this.engine.reset(i, this.start);
   }
@@ -279,7 +282,7 @@ export class AgentPool implements AgentHost {
    * The low-level step: runs the models for every agent of the pool on the given objectives
    * [N * 6], noise [N * Z] (zero when omitted) and conditions [N * C] (each agent's own when
    * omitted), advancing their recurrent state and poses but not their gestures. Returns the
-   * actions [N * 45]. For replaying recorded steps (after resetState) and for tests.
+   * actions [N * ACTION_SIZE]. For replaying recorded steps (after resetState) and for tests.
    */
   async stepObjectives(
     objectives: ArrayLike<number>,
@@ -337,10 +340,15 @@ export class AgentPool implements AgentHost {
     for (let k = 0; k < stepped.length; k++) {
       const agent = stepped[k];
       const i = agent.index;
-      this.actions.set(out.actions.subarray(k * 45, k * 45 + 45), i * 45);
+      this.actions.set(
+        out.actions.subarray(k * ACTION_SIZE, (k + 1) * ACTION_SIZE),
+        i * ACTION_SIZE,
+      );
       if (!agent.takesStep) continue;
       agent.pose.set(out.poses.subarray(k * p, (k + 1) * p));
-      agent.description.set(out.descriptions.subarray(k * 42, k * 42 + 42));
+      agent.description.set(
+        out.descriptions.subarray(k * DESCRIPTION_SIZE, (k + 1) * DESCRIPTION_SIZE),
+      );
     }
   }
 }

@@ -4,16 +4,20 @@
  * resets first. Plain data, so that it crosses to a worker as it is (agent/workerEngine.ts);
  * the step's results come back the same way (`StepOutput`).
  */
-import type { Gesture } from '../rig/objective.ts';
+import { ACTION_SIZE } from '../rig/codec.ts';
+import { DESCRIPTION_SIZE } from '../rig/description.ts';
+import { OBJECTIVE_SIZE, type Gesture } from '../rig/objective.ts';
 
 /** A gesture for the display layers: kind (0 none, 1 point, 2 wave), arm (0 left, 1 right), x, y, z of a point's target or a wave's exaggeration, progress t / N. */
 export const GESTURE_ROW = 6;
+/** Where a gesture row holds the progress t / N. */
+export const GESTURE_PROGRESS = 5;
 
 export interface StepBatch {
   /** Rows stepped, in order: each an agent's index. */
   count: number;
   rows: Int32Array;
-  /** [count * 6] objectives o_t. */
+  /** [count * OBJECTIVE_SIZE] objectives o_t. */
   objectives: Float32Array;
   /** [count * C] conditions c. */
   conditions: Float32Array;
@@ -22,14 +26,14 @@ export interface StepBatch {
   /** Positions in the batch (not agents) of the rows whose state resets before the step. */
   resetCount: number;
   resets: Int32Array;
-  /** [resetCount * 45] their start actions, and [resetCount * J * 4] their stances. */
+  /** [resetCount * ACTION_SIZE] their start actions, and [resetCount * J * 4] their stances. */
   starts: Float32Array;
   stances: Float64Array;
   /** [count * Z] noise given by the caller, or null: the pool's seeded draws (zero without a seed). */
   noise: Float32Array | null;
 }
 
-/** Per row of the batch, in its order: the composed pose [J * 4], its description [42], the action [45]. */
+/** Per row of the batch, in its order: the composed pose [J * 4], its description [DESCRIPTION_SIZE], the action [ACTION_SIZE]. */
 export interface StepOutput {
   poses: Float64Array;
   descriptions: Float64Array;
@@ -39,8 +43,8 @@ export interface StepOutput {
 export function createOutput(rows: number, poseSize: number): StepOutput {
   return {
     poses: new Float64Array(rows * poseSize),
-    descriptions: new Float64Array(rows * 42),
-    actions: new Float32Array(rows * 45),
+    descriptions: new Float64Array(rows * DESCRIPTION_SIZE),
+    actions: new Float32Array(rows * ACTION_SIZE),
   };
 }
 
@@ -63,11 +67,11 @@ export class BatchWriter implements StepBatch {
     readonly poseSize: number,
   ) {
     this.rows = new Int32Array(rows);
-    this.objectives = new Float32Array(rows * 6);
+    this.objectives = new Float32Array(rows * OBJECTIVE_SIZE);
     this.conditions = new Float32Array(rows * conditionSize);
     this.gestures = new Float64Array(rows * GESTURE_ROW);
     this.resets = new Int32Array(rows);
-    this.starts = new Float32Array(rows * 45);
+    this.starts = new Float32Array(rows * ACTION_SIZE);
     this.stances = new Float64Array(rows * poseSize);
   }
 
@@ -86,16 +90,16 @@ export class BatchWriter implements StepBatch {
     return k;
   }
 
-  /** Row k's objective [6] (a view). */
+  /** Row k's objective [OBJECTIVE_SIZE] (a view). */
   objective(k: number): Float32Array {
-    return this.objectives.subarray(k * 6, k * 6 + 6);
+    return this.objectives.subarray(k * OBJECTIVE_SIZE, (k + 1) * OBJECTIVE_SIZE);
   }
 
-  /** Row k resets from `start` [45] before the step, its pose composed over `stance` from then on. */
+  /** Row k resets from `start` [ACTION_SIZE] before the step, its pose composed over `stance` from then on. */
   reset(k: number, start: ArrayLike<number>, stance: ArrayLike<number>): void {
     const r = this.resetCount++;
     this.resets[r] = k;
-    this.starts.set(start, r * 45);
+    this.starts.set(start, r * ACTION_SIZE);
     this.stances.set(stance, r * this.poseSize);
   }
 
@@ -106,12 +110,12 @@ export class BatchWriter implements StepBatch {
     return {
       count: this.count,
       rows: take(this.rows, this.count),
-      objectives: take(this.objectives, this.count * 6),
+      objectives: take(this.objectives, this.count * OBJECTIVE_SIZE),
       conditions: take(this.conditions, this.count * this.conditionSize),
       gestures: take(this.gestures, this.count * GESTURE_ROW),
       resetCount: this.resetCount,
       resets: take(this.resets, this.resetCount),
-      starts: take(this.starts, this.resetCount * 45),
+      starts: take(this.starts, this.resetCount * ACTION_SIZE),
       stances: take(this.stances, this.resetCount * this.poseSize),
       noise: this.noise && this.noise.slice(),
     };
@@ -134,7 +138,7 @@ function writeGesture(g: Gesture | null, progress: number, out: Float64Array, o:
   out[o + 1] = g.arm === 'left' ? 0 : 1;
   if (g.type === 'point') for (let k = 0; k < 3; k++) out[o + 2 + k] = g.target[k];
   else out[o + 2] = g.exaggeration;
-  out[o + 5] = progress;
+  out[o + GESTURE_PROGRESS] = progress;
 }
 
 /**

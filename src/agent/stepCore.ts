@@ -4,9 +4,10 @@
  * display layers that compose each row's pose and its description. It knows rows, not gestures:
  * the pool (agent/pool.ts) plans each step as a `StepBatch` and applies its `StepOutput`.
  */
-import { createDescriber } from '../rig/description.ts';
+import { ACTION_SIZE } from '../rig/codec.ts';
+import { DESCRIPTION_SIZE, createDescriber } from '../rig/description.ts';
 import { createPoseBuffers } from '../rig/fk.ts';
-import type { Gesture } from '../rig/objective.ts';
+import { OBJECTIVE_SIZE, type Gesture } from '../rig/objective.ts';
 import type { Rig } from '../rig/rig.ts';
 import { DisplayLayers } from './displayLayers.ts';
 import { manifestCodec } from './manifest.ts';
@@ -15,6 +16,7 @@ import { Sampler } from './sampling.ts';
 import type { AgentModels } from './sessions.ts';
 import { restPoseOf } from './startPose.ts';
 import {
+  GESTURE_PROGRESS,
   GESTURE_ROW,
   createOutput,
   readGesture,
@@ -37,7 +39,7 @@ export interface StepEngine {
   readonly movingJoints: Int32Array;
   /** Runs one step of `batch`; resolves with its rows' results (valid until the next run). */
   run(batch: BatchWriter): Promise<StepOutput>;
-  /** Row i's state back to the start of a gesture from the action `start` [45]. */
+  /** Row i's state back to the start of a gesture from the action `start` [ACTION_SIZE]. */
   reset(row: number, start: Float32Array): void;
   /** The onnxruntime calls of a step on the current inputs, nothing else updated. */
   inferOnly(): Promise<void>;
@@ -56,7 +58,7 @@ export class StepCore {
   private readonly stances: Float64Array[];
   /** Each row's latest gesture, reused while it lasts. */
   private readonly gestures: (Gesture | null)[];
-  private readonly action = new Float64Array(45);
+  private readonly action = new Float64Array(ACTION_SIZE);
   private readonly poseSize: number;
 
   constructor(rig: Rig, models: AgentModels, options: CoreOptions) {
@@ -91,13 +93,13 @@ export class StepCore {
     const stepper = this.stepper;
     for (let r = 0; r < b.resetCount; r++) {
       const i = b.rows[b.resets[r]];
-      stepper.reset(i, b.starts.subarray(r * 45, r * 45 + 45));
+      stepper.reset(i, b.starts.subarray(r * ACTION_SIZE, (r + 1) * ACTION_SIZE));
       this.stances[i].set(b.stances.subarray(r * this.poseSize, (r + 1) * this.poseSize));
     }
     const c = stepper.condition.size;
     for (let k = 0; k < b.count; k++) {
       const i = b.rows[k];
-      stepper.objective(i).set(b.objectives.subarray(k * 6, k * 6 + 6));
+      stepper.objective(i).set(b.objectives.subarray(k * OBJECTIVE_SIZE, (k + 1) * OBJECTIVE_SIZE));
       stepper.conditionRow(i).set(b.conditions.subarray(k * c, (k + 1) * c));
       const noise = stepper.noise(i);
       const z = noise.length;
@@ -115,19 +117,29 @@ export class StepCore {
     const alpha = this.stepper.alpha(i),
       beta = this.stepper.beta(i);
     const actions = out.actions;
-    for (let j = 0; j < 45; j++) {
+    for (let j = 0; j < ACTION_SIZE; j++) {
       const v = this.sampler
         ? this.sampler.beta(alpha[j], beta[j])
         : alpha[j] / (alpha[j] + beta[j]);
       this.action[j] = v;
-      actions[k * 45 + j] = v;
+      actions[k * ACTION_SIZE + j] = v;
     }
     this.stepper.carry(i, this.action);
     const o = k * GESTURE_ROW;
     const gesture = (this.gestures[i] = readGesture(b.gestures, o, this.gestures[i]));
     const pose = out.poses.subarray(k * this.poseSize, (k + 1) * this.poseSize);
-    this.layers.compose(this.stances[i], this.action, gesture, b.gestures[o + 5], pose);
-    this.describe(pose, out.descriptions.subarray(k * 42, k * 42 + 42), this.scratch);
+    this.layers.compose(
+      this.stances[i],
+      this.action,
+      gesture,
+      b.gestures[o + GESTURE_PROGRESS],
+      pose,
+    );
+    this.describe(
+      pose,
+      out.descriptions.subarray(k * DESCRIPTION_SIZE, (k + 1) * DESCRIPTION_SIZE),
+      this.scratch,
+    );
   }
 }
 

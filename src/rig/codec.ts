@@ -1,5 +1,5 @@
 /**
- * The action codec: 45 numbers in [0, 1] to and from local rotations of the 15 action joints.
+ * The action codec: ACTION_SIZE numbers in [0, 1] to and from local rotations of the action joints.
  * Each joint's local rotation is neutral * exp(v), v the log-map delta in the joint's neutral
  * frame; each component of v maps linearly from [lo, hi] to [0, 1]. Components stay inside
  * (-pi, pi); encode(decode(a)) = a wherever the decoded delta is shorter than pi, which covers
@@ -7,6 +7,10 @@
  */
 import { exp, inv, log, mul, type Vec } from './quat.ts';
 import type { Rig } from './rig.ts';
+
+/** The action a: 3 log-map components for each of the rig's action joints (as sizes.py). */
+export const ACTION_JOINT_COUNT = 15;
+export const ACTION_SIZE = ACTION_JOINT_COUNT * 3;
 
 export const MAX_COMPONENT = Math.PI - 1e-3;
 

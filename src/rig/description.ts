@@ -1,17 +1,35 @@
 /**
- * The 42-dim description d (the paper's Table 2): effector unit vectors for the eyes and index
- * fingers (12), then positions of the 10 description joints (30), in the root frame.
+ * The description d (the paper's Table 2): effector unit vectors for the eyes and index fingers,
+ * then positions of the description joints, in the root frame.
  */
 import { fkRig, fkClosure, fkJoints, createPoseBuffers, type PoseBuffers } from './fk.ts';
 import { mulVec, type Vec } from './quat.ts';
 import type { Rig } from './rig.ts';
 
-export const DESCRIPTION_SIZE = 42;
+/** d's layout (as sizes.py and description.py): the effectors' unit vectors, 3 numbers each in
+ * rig.effectors' order, then the description joints' positions, 3 each in rig.descriptionJoints'. */
+export const DESCRIPTION_EFFECTORS = 4;
+export const DESCRIPTION_JOINTS = 10;
+export const DESCRIPTION_POSITIONS_OFFSET = DESCRIPTION_EFFECTORS * 3;
+export const DESCRIPTION_POSITIONS_SIZE = DESCRIPTION_JOINTS * 3;
+export const DESCRIPTION_SIZE = DESCRIPTION_POSITIONS_OFFSET + DESCRIPTION_POSITIONS_SIZE;
+
+/** Where joint `name`'s position [3] starts in d; it must be one of the rig's description joints. */
+export function descriptionPositionOffset(rig: Rig, name: string): number {
+  const k = rig.descriptionJoints.indexOf(rig.index(name));
+  if (k < 0) throw new Error(`'${name}' is not one of the description's joints`);
+  return DESCRIPTION_POSITIONS_OFFSET + k * 3;
+}
+
+/** The positions part of d [DESCRIPTION_POSITIONS_SIZE] (a view). */
+export function descriptionPositions(d: Float64Array): Float64Array {
+  return d.subarray(DESCRIPTION_POSITIONS_OFFSET, DESCRIPTION_SIZE);
+}
 
 export function describePose(
   rig: Rig,
   pose: PoseBuffers,
-  out: Vec = new Float64Array(42),
+  out: Vec = new Float64Array(DESCRIPTION_SIZE),
   o = 0,
 ): Vec {
   const eff = rig.effectorJoints;
@@ -30,7 +48,7 @@ export function describePose(
 export function describeLocalPose(
   rig: Rig,
   local: Vec,
-  out: Vec = new Float64Array(42),
+  out: Vec = new Float64Array(DESCRIPTION_SIZE),
   scratch: PoseBuffers = createPoseBuffers(rig.joints.length),
 ): Vec {
   return describePose(rig, fkRig(rig, local, scratch), out);

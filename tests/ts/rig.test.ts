@@ -2,6 +2,14 @@ import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { canonicalRig as rig, checkRanges, rigHashInput } from '../../src/rig/index.ts';
+import { ACTION_JOINT_COUNT, ACTION_SIZE, defaultCodec } from '../../src/rig/codec.ts';
+import {
+  DESCRIPTION_EFFECTORS,
+  DESCRIPTION_JOINTS,
+  DESCRIPTION_SIZE,
+  descriptionPositionOffset,
+} from '../../src/rig/description.ts';
+import { OBJECTIVE_SIZE } from '../../src/rig/objective.ts';
 import { repoRoot } from '../support/helpers.ts';
 
 describe('canonical rig', () => {
@@ -43,4 +51,19 @@ describe('canonical rig', () => {
   });
   it('unknown joint names are a clear error', () =>
     expect(() => rig.index('LeftWing')).toThrow(/no joint named 'LeftWing'/));
+
+  it("sizes the objective, description and action as the rig and training's sizes.py do", () => {
+    const py = readFileSync(`${repoRoot}/training/rlanimate/sizes.py`, 'utf8');
+    const pySize = (name: string) => Number(new RegExp(`^${name} = (\\d+)`, 'm').exec(py)?.[1]);
+    expect([OBJECTIVE_SIZE, DESCRIPTION_SIZE, ACTION_SIZE]).toEqual(
+      ['OBJECTIVE_SIZE', 'DESCRIPTION_SIZE', 'ACTION_SIZE'].map(pySize),
+    );
+    expect(DESCRIPTION_EFFECTORS).toBe(rig.effectorJoints.length);
+    expect(DESCRIPTION_JOINTS).toBe(rig.descriptionJoints.length);
+    expect(ACTION_JOINT_COUNT).toBe(defaultCodec(rig).joints.length);
+    expect(ACTION_SIZE).toBe(defaultCodec(rig).size);
+    const last = rig.joints[rig.descriptionJoints[DESCRIPTION_JOINTS - 1]];
+    expect(descriptionPositionOffset(rig, last)).toBe(DESCRIPTION_SIZE - 3);
+    expect(() => descriptionPositionOffset(rig, 'LeftHandIndex4')).toThrow(/not one of/);
+  });
 });
