@@ -10,10 +10,12 @@ import { describeNeeding } from '../support/skips.ts';
 import { DemoSession, demoMissing, shippedManifest } from './demoPage.ts';
 import {
   IDLE_SPEED,
+  angleDeg,
   distance,
   first,
   largestMoveOf,
   startJump,
+  sub,
   tPosed,
   type P3,
   type ProbedCharacter,
@@ -116,7 +118,30 @@ describeNeeding(demoMissing, 'demo in Chromium', () => {
     for (const c of gesture)
       for (let k = 0; k < 8; k++) expect(c.style![k]).toBeCloseTo(style.vector[k], 5);
     expect(result.type).toBe('point');
-    expect(result.fingerErrorDeg).toBeGreaterThanOrEqual(0);
+    // The target is the clicked point on the lamp's surface.
+    const lamp = await page.evaluate(() => {
+      const o = (window as any).rlanimateDemo.scene.getObjectByName('lamp');
+      return {
+        centre: o.getWorldPosition(o.position.clone()).toArray() as P3,
+        radius: o.geometry.parameters.radius as number,
+      };
+    });
+    expect(distance(result.target, lamp.centre)).toBeCloseTo(lamp.radius, 3);
+    // The error is measured on the finger as drawn: the probe's bones at the step measured (the
+    // last frame of it), and the angle at its base between the tip and the target.
+    const side = result.arm === 'left' ? 'Left' : 'Right';
+    const drawn = gesture.filter((c) => c.step === result.finger.frameStep).at(-1);
+    expect(drawn, `no frame drawn at step ${result.finger.frameStep}`).toBeDefined();
+    const base = drawn!.joints[`${side}HandIndex1`],
+      tip = drawn!.joints[`${side}HandIndex4`];
+    for (let k = 0; k < 3; k++) {
+      expect(result.finger.base[k]).toBeCloseTo(base[k], 6);
+      expect(result.finger.tip[k]).toBeCloseTo(tip[k], 6);
+    }
+    expect(result.fingerErrorDeg).toBeCloseTo(
+      angleDeg(sub(tip, base), sub(result.target, base)),
+      4,
+    );
     console.log(
       `finger error at the hold, mannequin, lamp: ${result.fingerErrorDeg.toFixed(2)} deg`,
     );

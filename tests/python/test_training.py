@@ -56,6 +56,44 @@ def test_smoke_run_each_variant(procedural_dataset, tmp_path, variant):
     assert (tmp_path / variant / "checkpoint.pt").exists()
 
 
+def test_an_epoch_of_updates_lowers_the_losses_on_a_fixed_batch(procedural_dataset):
+    from rlanimate.clips import load_dataset
+    from rlanimate.losses import chunk_losses
+    from rlanimate.practice import Practice
+
+    # A constant learning rate, and no free nats so that L2 is the KL itself and has a gradient.
+    config = tiny(updates_per_epoch=12, lr_decay=False, kl_free_nats=0.0)
+    rig = load_rig()
+    dataset = load_dataset(procedural_dataset, rig)
+    practice = Practice(
+        train_mod.training_clips(dataset, config.mode),
+        rig,
+        config,
+        torch.Generator().manual_seed(config.seed),
+    )
+    trainer = train_mod.Trainer(config, practice)
+    trainer.run_epoch()
+    # One batch and one noise draw, scored before and after the next epoch: only the weights differ.
+    batch = trainer.buffer.sample(8, 8, torch.Generator().manual_seed(0))
+
+    def scored() -> dict[str, float]:
+        with torch.no_grad():
+            losses = chunk_losses(trainer.agent, trainer.env, batch, config, torch.Generator().manual_seed(0))
+        return losses.numbers()
+
+    before = scored()
+    trainer.run_epoch()
+    after = scored()
+    assert after["description"] < 0.9 * before["description"]  # L1
+    assert after["imitation"] < before["imitation"]  # L3
+    assert np.isfinite(after["kl"]) and after["kl"] < before["kl"]  # L2
+    assert after["total"] < before["total"]
+    # The epoch's mean over its own (random) batches falls too.
+    first, second = trainer.history.losses
+    assert second["description"] < 0.9 * first["description"]
+    assert np.isfinite(second["kl"])
+
+
 def test_single_behaviour_draws_one_episode_per_epoch(procedural_dataset, tmp_path):
     trainer = train_mod.train(
         procedural_dataset, tmp_path / "p", tiny(mode="point"), progress=False, eval_every=2

@@ -3,6 +3,7 @@ import { copyFileSync, mkdtempSync, readdirSync, readFileSync, writeFileSync } f
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
+import { FOREARM_RADIUS_M, TORSO_RADIUS_M } from '../../src/metrics/penetration.ts';
 import { binary, cli } from '../support/cliRun.ts';
 import { loadFixture, repoRoot } from '../support/helpers.ts';
 
@@ -25,6 +26,11 @@ function otherRig(): string {
   return out;
 }
 
+/** The median, written here rather than imported so the eval's summary is checked against it. */
+const median = (xs: number[]) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return (s[Math.floor((s.length - 1) / 2)] + s[Math.ceil((s.length - 1) / 2)]) / 2;
+};
 const seq = (frames: number, v = 0.5) =>
   Array.from({ length: frames }, (_, t) =>
     Array.from({ length: 10 }, (_, j) => [v + 0.01 * t, j * 0.1, 0.2]),
@@ -61,8 +67,10 @@ describe('rlanimate metrics', () => {
     expect(out.maxJointStepAt.joint).toMatch(
       /^(Left|Right)(Shoulder|Arm|ForeArm|Hand|HandIndex1)$/,
     );
-    expect(out.torsoPenetrationM).toBeGreaterThanOrEqual(0);
-    expect(['forearm', 'hand']).toContain(out.torsoPenetrationAt.limb);
+    // The joints lie on one line, and the torso's top (the collars' midpoint, y = 0.25) on the
+    // left forearm (y 0.2 to 0.3): the capsules overlap by the sum of their radii.
+    expect(out.torsoPenetrationM).toBeCloseTo(TORSO_RADIUS_M + FOREARM_RADIUS_M, 9);
+    expect(out.torsoPenetrationAt).toMatchObject({ arm: 'left', limb: 'forearm' });
   });
   const fx = loadFixture('metrics.json');
   const finger = (fx.finger as any[]).find((c) => c.hold !== undefined);
@@ -247,10 +255,27 @@ describe('rlanimate dataset, eval and bench', () => {
       expect(r['best training clip'].score).toBeGreaterThanOrEqual(
         r['nearest training clip'].score,
       );
-      expect(
-        c.type === 'point' ? r.agent.fingerErrorDeg : r.agent.swings.reversals,
-      ).toBeGreaterThanOrEqual(0);
+      // A point's finger error is an angle; a wave has swings instead, and its clip does swing.
+      if (c.type === 'point') {
+        expect(r.agent.fingerErrorDeg).toBeGreaterThan(0);
+        expect(r.agent.fingerErrorDeg).toBeLessThanOrEqual(180);
+        expect(r.agent.swings).toBeUndefined();
+      } else {
+        expect(r.agent.fingerErrorDeg).toBeUndefined();
+        expect(r.agent.swings.reference.reversals).toBeGreaterThan(0);
+      }
     }
+    // The means agree with the clips' own numbers.
+    const agentOf = (type: string) =>
+      out.perClip.filter((c: any) => c.type === type).map((c: any) => c.results.agent);
+    expect(out.means.agent.point.fingerErrorDegMedian).toBeCloseTo(
+      median(agentOf('point').map((a: any) => a.fingerErrorDeg)),
+      9,
+    );
+    expect(out.means.agent.wave.swingReversalsMin).toBe(
+      Math.min(...agentOf('wave').map((a: any) => a.swings.reversals)),
+    );
+    expect([out.means.agent.point.clips, out.means.agent.wave.clips]).toEqual([6, 4]);
     for (const p of out.portrayals)
       expect(Object.keys(out.means[p])).toEqual(['wave', 'point', 'both']);
     const point = out.means['nearest training clip'].point;
