@@ -4,6 +4,7 @@
  * a literal `new URL(..., import.meta.url)`: an application's bundler (Vite) copies both into
  * its build; the package's own build leaves them alone (`@vite-ignore`) rather than inline them.
  */
+import { fetchModelFile } from './fetchModelFile.ts';
 import { ManifestError } from './manifestError.ts';
 import type { ModelReader } from './sessions.ts';
 
@@ -28,11 +29,12 @@ async function readFileUrl(url: URL): Promise<Uint8Array> {
   }
 }
 
-async function fetchUrl(url: URL, fetchFn: typeof fetch): Promise<Uint8Array> {
-  const res = await fetchFn(url);
-  if (!res.ok) throw new ManifestError(`cannot load ${url.pathname}: HTTP ${res.status}`);
-  return new Uint8Array(await res.arrayBuffer());
-}
+/** What an application does where the files are not served beside the package's module. */
+export const DEFAULT_MODELS_FIX =
+  "the package's default agent is fetched beside its own module: with Vite's dev server, add " +
+  "optimizeDeps: { exclude: ['rlanimate', 'onnxruntime-web'] } to vite.config (a pre-bundled copy " +
+  "looks for it under node_modules/); with another bundler, serve the package's public/models/ " +
+  '(agent.json, step.onnx) at that URL, or load them with urlReader from where they are served';
 
 /**
  * Reads the default agent's agent.json and step.onnx from the package: with `fetch` (or
@@ -49,6 +51,8 @@ export function defaultModels(fetchFn: typeof fetch = fetch): ModelReader {
           `the default agent ships agent.json and step.onnx, not ${file} (for the three model files, load a folder that has them)`,
         ),
       );
-    return url.protocol === 'file:' ? readFileUrl(url) : fetchUrl(url, fetchFn);
+    return url.protocol === 'file:'
+      ? readFileUrl(url)
+      : fetchModelFile(url, fetchFn, DEFAULT_MODELS_FIX);
   };
 }

@@ -14,17 +14,20 @@ import {
   type ModelName,
 } from './manifest.ts';
 import type { Rig } from '../rig/rig.ts';
+import { fetchModelFile } from './fetchModelFile.ts';
 
 /** Reads a file of the model folder: `fetch` against a URL in the browser, the file system in Node. */
 export type ModelReader = (file: string) => Promise<Uint8Array>;
 
 export function urlReader(base: string, fetchFn: typeof fetch = fetch): ModelReader {
   const root = base.endsWith('/') ? base : `${base}/`;
-  return async (file) => {
-    const url = new URL(file, new URL(root, globalThis.location?.href ?? 'file:///'));
-    const res = await fetchFn(url);
-    if (!res.ok) throw new ManifestError(`cannot load ${url.pathname}: HTTP ${res.status}`);
-    return new Uint8Array(await res.arrayBuffer());
+  return (file) => {
+    const folder = new URL(root, globalThis.location?.href ?? 'file:///');
+    return fetchModelFile(
+      new URL(file, folder),
+      fetchFn,
+      `serve the agent's folder (agent.json and the .onnx files it names) at ${folder.href}`,
+    );
   };
 }
 
@@ -71,6 +74,10 @@ export async function readManifest(read: ModelReader, rig: Rig): Promise<AgentMa
   try {
     parsed = JSON.parse(text);
   } catch (e) {
+    if (text.trimStart().startsWith('<'))
+      throw new ManifestError(
+        'agent.json is an HTML page, not JSON: the reader was answered with a page (a server that does not serve the file where it was asked for)',
+      );
     throw new ManifestError(`agent.json is not valid JSON (${(e as Error).message})`);
   }
   return checkManifest(parsed, rig);
