@@ -39,8 +39,8 @@ export interface PoolOptions {
   /** The most steps one update() runs (default 8, a frame of up to 267 ms); time owed beyond them is dropped. */
   maxStepsPerUpdate?: number;
   /**
-   * Run the models (their state, onnxruntime, the display layers) in a Web Worker, so that a
-   * step costs the page's thread only its planning and a copy of the poses (browsers only).
+   * Run the models (their state, onnxruntime, the display layers) in a Web Worker (in Node, a
+   * worker thread), so that a step costs this thread only its planning and a copy of the poses.
    */
   worker?: boolean;
 }

@@ -7,6 +7,7 @@
  */
 import type { Rig } from '../rig/rig.ts';
 import { checkManifest, type AgentManifest } from './manifest.ts';
+import { NodeThreadWorker, threadScriptUrl, workerIsThread } from './nodeThreadWorker.ts';
 import type { ModelReader } from './sessions.ts';
 import { buffersOf, type BatchWriter, type StepOutput } from './stepBatch.ts';
 import type { CoreOptions, StepEngine } from './stepCore.ts';
@@ -24,11 +25,17 @@ interface Pending {
   reject: (e: Error) => void;
 }
 
-/** A new models' worker; Vite bundles it from this literal `new Worker(new URL(...))`. */
+/**
+ * A new models' worker. In Node it is a thread of its own (agent/nodeThreadWorker.ts), whatever
+ * global Worker is there: onnxruntime-web sets worker_threads' as one once a session exists,
+ * which cannot run a Web Worker's module. Elsewhere Vite bundles it from this literal
+ * `new Worker(new URL(...))`.
+ */
 function openWorker(): Endpoint {
+  if (workerIsThread()) return new NodeThreadWorker(threadScriptUrl(import.meta.url));
   if (typeof Worker === 'undefined')
     throw new Error(
-      "worker: true runs the models in a Web Worker, and there is no Worker here (Node has none): leave 'worker' unset to run them in this thread",
+      "worker: true runs the models in a Web Worker, and there is no Worker here: leave 'worker' unset to run them in this thread",
     );
   return new Worker(new URL('./inferenceWorker.ts', import.meta.url), { type: 'module' });
 }
@@ -47,7 +54,11 @@ class WorkerEngine implements StepEngine {
     port.onmessage = (e) => this.receive(e.data as FromWorker);
     port.onerror = (e) => {
       e.preventDefault?.();
-      this.fail(new Error(`the models' worker failed: ${e.message || 'it could not start'}`));
+      this.fail(
+        new Error(
+          `the models' worker failed (${e.message || 'it could not start'}): leave 'worker' unset to run the models in this thread`,
+        ),
+      );
     };
   }
 

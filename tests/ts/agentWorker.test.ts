@@ -1,8 +1,9 @@
 /**
  * A pool whose models run behind the worker's messages (agent/workerEngine.ts and
  * agent/inferenceServer.ts), the worker's side served on a MessageChannel in this process: the
- * same poses and events as in-thread, and the same errors. In Node, `worker: true` itself is
- * refused by name. The pages' Web Worker is tested in Chromium (tests/browser/worker.test.ts).
+ * same poses and events as in-thread, and the same errors. `worker: true` itself, in a Node
+ * thread, is tests/ts/workerAnyProcess.test.ts; the pages' Web Worker is tested in Chromium
+ * (tests/browser/worker.test.ts).
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -50,12 +51,6 @@ async function trace(pool: AgentPool) {
 }
 
 describe('a pool with its models behind the worker messages', () => {
-  it('in Node, worker: true is refused, naming the option', async () => {
-    await expect(AgentPool.load(directoryReader(tinyDir), rig, { worker: true })).rejects.toThrow(
-      /worker: true runs the models in a Web Worker.*leave 'worker' unset/,
-    );
-  });
-
   for (const options of [{}, { size: 3, sampleSeed: 7, aimCorrection: true }] as PoolOptions[])
     it(`gives the in-thread poses and events step for step (${JSON.stringify(options)})`, async () => {
       const read = directoryReader(tinyDir);
