@@ -1,8 +1,8 @@
 /**
  * The pointing error the eye sees, measured on the character on screen through its own bones:
  * on every rendered frame of a point, the world positions of the gesturing hand's visible index
- * finger (its Index1 bone, the base, and Index4, the tip; Index3 where a character has no
- * Index4); at the hold, the angle between tip - base and target - base, the target the clicked
+ * finger (its Index1 bone, the base, and Index4, the tip: where a character has no Index4, the
+ * tip the binding adds along Index2 to Index3, three/fingerTips.ts); at the hold, the angle between tip - base and target - base, the target the clicked
  * point in the world. The hold is the apex step of the agent's own trace (docs/contract.md,
  * "Metrics"); the frame measured is the rendered one nearest it.
  */

@@ -4,7 +4,8 @@
  * rotation times a constant rest correction, which also aligns the canonical bone direction with
  * the real one, so characters whose rest pose is not an exact T-pose still point where the
  * canonical rig points. Bones are found by name, whatever their prefix or naming scheme
- * (three/boneNames.ts). `read` is the inverse: the pose the bones are in (an AnimationMixer's,
+ * (three/boneNames.ts); fingers that end at Index3 get a tip on the line of their last segment
+ * (three/fingerTips.ts). `read` is the inverse: the pose the bones are in (an AnimationMixer's,
  * say) as canonical local rotations. `update(pose, heading)` also turns the character about its
  * own up axis by an agent's heading (agent/turning.ts). Nothing allocates per frame.
  */
@@ -12,6 +13,7 @@ import { Object3D, Quaternion, Vector3 } from 'three';
 import { inv, mul, normalize, type Vec } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
 import { findSkeleton } from './boneNames.ts';
+import { EXTENDED_TIP, extendFingerTips } from './fingerTips.ts';
 
 /** Joints a character must have to point and wave. */
 export const REQUIRED_BONES = [
@@ -45,6 +47,8 @@ export interface BoundJoint {
 export class MixamoBinding {
   readonly joints: BoundJoint[] = [];
   readonly missing: string[] = [];
+  /** Index fingertips the character lacked, added under its Index3 (three/fingerTips.ts). */
+  readonly extendedTips: string[] = [];
   private readonly global: Float64Array;
   private readonly world: Quaternion[];
   /** Slot in `joints` of each rig joint, -1 where the character lacks it. */
@@ -67,6 +71,8 @@ export class MixamoBinding {
         );
     }
     root.updateWorldMatrix(true, true);
+    extendFingerTips(rig, bones, match!.prefix);
+    for (const [name, bone] of bones) if (bone.userData[EXTENDED_TIP]) this.extendedTips.push(name);
     const rootInv = new Quaternion();
     root.getWorldQuaternion(rootInv).invert();
     const slot = new Map<number, number>();

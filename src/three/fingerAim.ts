@@ -4,7 +4,8 @@
  * but a character with its own proportions and finger bones, posed by the same rotations, points
  * its own finger a few degrees off (its finger base sits elsewhere, its Index1 to Index4 line runs
  * otherwise). After the binding has posed it, this turns the pointing upper arm so that the
- * character's finger (Index1 to Index4, Index3 where it has no Index4) misses the target as the
+ * character's finger (Index1 to Index4; where it has no Index4, to the tip the binding adds along
+ * its last segment, three/fingerTips.ts) misses the target as the
  * canonical finger does: onto it at the hold, where the canonical finger is on it. The turn is
  * weighted by the correction's weight (aimWeight: its fade by the canonical finger's error in the
  * pose shown, and the gesture's progress ramp) times the agent's share of the pose, so a frame the correction leaves alone

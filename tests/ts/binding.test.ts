@@ -1,4 +1,8 @@
-/** The three.js binding: canonical poses land on the mannequin and on real Mixamo characters. */
+/**
+ * The three.js binding: canonical poses land on the mannequin and on real characters (Mixamo's X
+ * Bot and Y Bot, a Ready Player Me and a VRoid avatar); a finger that ends at HandIndex3 is given
+ * a tip along its last segment.
+ */
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { Object3D, Vector3 } from 'three';
@@ -10,6 +14,12 @@ import { wavePose, drawWavingStyle } from '../../src/data/procedural/waving.ts';
 import { SeededRandom } from '../../src/data/random.ts';
 import { canonicalRig as rig, fkRig } from '../../src/rig/index.ts';
 import { MixamoBinding, canonicalBoneName, createMannequin } from '../../src/three/index.ts';
+import { distalRatio } from '../../src/three/fingerTips.ts';
+import {
+  TEST_CHARACTERS,
+  charactersMissing as testCharactersMissing,
+  readCharacterInNode,
+} from '../support/characterFiles.ts';
 import { clipsMissing, fileMissing, mixamo } from '../support/mixamoData.ts';
 import { describeNeeding } from '../support/skips.ts';
 import { loadTiny } from './tinyAgent.ts';
@@ -174,6 +184,79 @@ describeNeeding(
     it('xbot-002f8d26.glb (GLB) follows the canonical pose', async () => {
       const gltf = await new GLTFLoader().parseAsync(file('xbot-002f8d26.glb'), '');
       for (const pose of Object.values(poses)) expectFollows(gltf.scene, pose, 3);
+    });
+  },
+);
+
+describe('fingers that end at HandIndex3', () => {
+  const withoutIndex4 = () => {
+    const m = createMannequin(rig);
+    for (const side of ['Left', 'Right']) {
+      const tip = m.getObjectByName(`mixamorig:${side}HandIndex4`)!;
+      tip.removeFromParent();
+    }
+    return m;
+  };
+  it('get a tip where Index4 would be: on the mannequin without Index4, at canonical FK in every pose', () => {
+    const m = withoutIndex4();
+    const binding = new MixamoBinding(rig, m);
+    expect(binding.extendedTips).toEqual(['LeftHandIndex4', 'RightHandIndex4']);
+    expect(binding.missing).not.toContain('LeftHandIndex4');
+    for (const pose of Object.values(poses)) {
+      binding.update(pose);
+      m.updateMatrixWorld(true);
+      const p = fkRig(rig, pose).positions;
+      for (const name of ['LeftHandIndex4', 'RightHandIndex4']) {
+        const j = rig.index(name) * 3;
+        const want = new Vector3(p[j], p[j + 1] + rig.rootHeight, p[j + 2]);
+        expect(binding.worldPosition(name, new Vector3()).distanceTo(want), name).toBeLessThan(
+          1e-5,
+        );
+      }
+    }
+  });
+  it('are extended once: a second binding of the same character binds the tip already added', () => {
+    const m = withoutIndex4();
+    const first = new MixamoBinding(rig, m);
+    const second = new MixamoBinding(rig, m);
+    expect(second.extendedTips).toEqual(first.extendedTips);
+    let tips = 0;
+    m.traverse((o) => (tips += o.name.endsWith('HandIndex4') ? 1 : 0));
+    expect(tips).toBe(2);
+  });
+  it('leave a character with Index4 as it is', () => {
+    expect(new MixamoBinding(rig, createMannequin(rig)).extendedTips).toEqual([]);
+  });
+});
+
+describeNeeding(
+  testCharactersMissing,
+  'MixamoBinding on X Bot, Y Bot, the Ready Player Me and the VRoid avatar',
+  () => {
+    it.each(TEST_CHARACTERS)('$name ($file) binds and follows the canonical pose', async (c) => {
+      const root = await readCharacterInNode(c.path);
+      const binding = new MixamoBinding(rig, root);
+      // Every joint that points and waves: the arms, both hands' index fingers, the spine.
+      for (const side of ['Left', 'Right'])
+        for (const joint of ['Arm', 'ForeArm', 'Hand', 'HandIndex1', 'HandIndex2', 'HandIndex3'])
+          expect(binding.missing, c.name).not.toContain(side + joint);
+      expect(binding.extendedTips).toEqual(c.noIndex4 ? ['LeftHandIndex4', 'RightHandIndex4'] : []);
+      for (const pose of Object.values(poses)) expectFollows(root, pose, 3);
+    });
+    it('the VRoid avatar: each tip lies on the line of Index2 to Index3 at rest, the canonical ratio past it, under Index3', async () => {
+      const root = await readCharacterInNode(TEST_CHARACTERS[3].path);
+      const binding = new MixamoBinding(rig, root);
+      root.updateMatrixWorld(true);
+      for (const side of ['Left', 'Right'] as const) {
+        const at = (j: string) => binding.worldPosition(`${side}Hand${j}`, new Vector3());
+        const [middle, last, tip] = [at('Index2'), at('Index3'), at('Index4')];
+        const segment = last.clone().sub(middle);
+        const past = tip.clone().sub(last);
+        expect((segment.angleTo(past) * 180) / Math.PI, side).toBeLessThan(1e-3);
+        expect(past.length() / segment.length()).toBeCloseTo(distalRatio(rig, side), 6);
+        const bone = (j: string) => binding.joints.find((b) => rig.joints[b.joint] === j)!.bone;
+        expect(bone(`${side}HandIndex4`).parent).toBe(bone(`${side}HandIndex3`));
+      }
     });
   },
 );
