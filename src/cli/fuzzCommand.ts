@@ -33,7 +33,8 @@ export async function fuzzCommand(argv: string[]): Promise<CommandResult> {
   } catch (e) {
     throw new UsageError(`cannot read ${positionals[0]} (${(e as NodeJS.ErrnoException).code})`);
   }
-  const results = await fuzzImporter(canonicalRig, bytes, cases, seed);
+  const file = positionals[0];
+  const results = await fuzzImporter(canonicalRig, bytes, cases, seed, { file });
   const s = summarizeFuzz(results);
   const code = s.unclear.length || s.overTimeLimit.length ? 1 : 0;
   if (values.json) return { output: JSON.stringify({ file: positionals[0], seed, ...s }), code };
@@ -42,7 +43,9 @@ export async function fuzzCommand(argv: string[]): Promise<CommandResult> {
     `slowest: ${s.slowestMs.toFixed(0)} ms (${s.slowest})`,
     'rejections by message:',
     ...Object.entries(s.messages).map(([m, n]) => `  ${String(n).padStart(5)}  ${m}`),
-    ...s.unclear.map((u) => `UNCLEAR case ${u.index} (${u.mutation}): ${u.message}`),
+    ...s.unclear.map(
+      (u) => `UNCLEAR case ${u.index} (${u.mutation}; ${u.unclear}): ${file}: ${u.message}`,
+    ),
   ];
   return { output: lines.join('\n'), code };
 }

@@ -14,8 +14,27 @@ export interface FuzzCase {
   index: number;
   mutation: string;
   outcome: 'imported' | 'rejected' | 'unclear';
+  /** The importer's reason (a rejection's line is `FILE: message`), or the error it threw. */
   message: string;
+  /** Why the message would not tell a user what is wrong (unclear cases only). */
+  unclear?: string;
   ms: number;
+}
+
+/**
+ * Why a rejection's line would not tell a user what is wrong, or null where it does: it must be
+ * one line that names the file and the problem in words, without a stack trace, a JavaScript
+ * error from inside, or 'undefined'.
+ */
+export function unclearBecause(line: string, file: string): string | null {
+  if (!line.startsWith(`${file}: `)) return 'it does not name the file';
+  if (/[\r\n]/.test(line)) return 'it is more than one line';
+  if (/\bat .*:\d+:\d+/.test(line)) return 'it holds a stack trace';
+  if (/\b(Type|Reference|Range|Syntax)Error\b|Cannot read propert/.test(line))
+    return 'it is a JavaScript error from inside';
+  if (/\bundefined\b|\[object Object\]/.test(line)) return "it reads 'undefined'";
+  if (!/[a-z]{3,}/i.test(line.slice(file.length + 2))) return 'it names no problem';
+  return null;
 }
 
 type Mutation = (rng: SeededRandom, b: Uint8Array) => [string, Uint8Array];
@@ -92,32 +111,40 @@ export function* mutatedCopies(
     yield mutations[index % mutations.length](rng, original);
 }
 
+export interface FuzzOptions {
+  /** The file's name, as its rejections name it (`FILE: message`). */
+  file?: string;
+  onCase?: (c: FuzzCase) => void;
+}
+
 /** Runs `cases` mutations of `original`, deterministically from `seed`. */
 export async function fuzzImporter(
   rig: Rig,
   original: Uint8Array,
   cases: number,
   seed: number,
-  onCase?: (c: FuzzCase) => void,
+  { file = 'fuzzed.fbx', onCase }: FuzzOptions = {},
 ): Promise<FuzzCase[]> {
   const results: FuzzCase[] = [];
   let index = 0;
   for (const [mutation, bytes] of mutatedCopies(original, cases, seed)) {
     const start = performance.now();
-    let outcome: FuzzCase['outcome'] = 'imported';
-    let message = '';
+    const c: FuzzCase = { index, mutation, outcome: 'imported', message: '', ms: 0 };
     try {
-      await importFile(rig, bytes, `fuzz-${index}.fbx`, 'point');
+      await importFile(rig, bytes, file, 'point');
     } catch (e) {
-      outcome = e instanceof ImportError ? 'rejected' : 'unclear';
-      message =
-        e instanceof ImportError
-          ? e.message
-          : e instanceof Error
-            ? `${e.name}: ${e.message}`
-            : String(e);
+      if (e instanceof ImportError) {
+        c.message = e.message;
+        const why = unclearBecause(`${file}: ${e.message}`, file);
+        c.outcome = why ? 'unclear' : 'rejected';
+        if (why) c.unclear = why;
+      } else {
+        c.outcome = 'unclear';
+        c.message = e instanceof Error ? `${e.name}: ${e.message}` : String(e);
+        c.unclear = 'the importer threw something other than an ImportError';
+      }
     }
-    const c = { index, mutation, outcome, message, ms: performance.now() - start };
+    c.ms = performance.now() - start;
     results.push(c);
     onCase?.(c);
     index++;

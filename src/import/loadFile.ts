@@ -47,6 +47,34 @@ function asArrayBuffer(bytes: Uint8Array): ArrayBuffer {
   return bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer;
 }
 
+/**
+ * A loader's message as one printable line: a JSON error quotes the file's own bytes, newlines,
+ * NULs and all.
+ */
+function printable(message: string): string {
+  const line = String(message)
+    .replace(/\s+/g, ' ')
+    .replace(/[^\x20-\x7e]/g, '?')
+    .trim();
+  return line.length > 200 ? `${line.slice(0, 197)}...` : line;
+}
+
+/**
+ * What a loader's throw says about the file. Its own messages are kept; a JavaScript error from
+ * inside it (a reference into the file that leads nowhere, a read past a buffer's end) means
+ * the file is corrupt, and says which field it lacked rather than 'undefined'.
+ */
+function loaderProblem(e: unknown): string {
+  const message = printable(e instanceof Error ? e.message : String(e));
+  const missing = /Cannot read properties of (?:undefined|null) \(reading '([^']*)'\)/.exec(
+    message,
+  );
+  if (missing) return `the file is corrupt: it lacks the '${missing[1]}' the loader looked for`;
+  if (e instanceof TypeError || e instanceof RangeError)
+    return `the file is corrupt: ${message.replace(/\b(undefined|null)\b/g, 'a missing value')}`;
+  return `the three.js loader failed: ${message}`;
+}
+
 /** Parses the file; a file the loaders cannot read becomes an ImportError naming why. */
 export async function loadAnimatedFile(bytes: Uint8Array): Promise<LoadedFile> {
   const kind = sniffFormat(bytes);
@@ -65,9 +93,7 @@ export async function loadAnimatedFile(bytes: Uint8Array): Promise<LoadedFile> {
   } catch (e) {
     if (e instanceof ImportError) throw e;
     const what = kind === 'glb' || kind === 'gltf' ? 'glTF' : 'FBX';
-    throw new ImportError(
-      `unreadable ${what} (the three.js loader failed: ${(e as Error).message})`,
-    );
+    throw new ImportError(`unreadable ${what} (${loaderProblem(e)})`);
   } finally {
     silenced.restore();
   }
