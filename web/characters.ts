@@ -3,9 +3,16 @@
  * canonical rig, idling through its own AnimationMixer, and once the agent is loaded gesturing
  * over the idle through a GestureLayer. Converts world targets into the agent's frame.
  */
-import { AnimationMixer, Box3, Group, Object3D, Vector3, type AnimationAction } from 'three';
+import {
+  AnimationMixer,
+  Box3,
+  Group,
+  Object3D,
+  Vector3,
+  type AnimationAction,
+  type WebGLRenderer,
+} from 'three';
 import { FBXLoader } from 'three/examples/jsm/loaders/FBXLoader.js';
-import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import type { GestureAgent } from '../src/agent/pool.ts';
 import type { Rig } from '../src/rig/rig.ts';
 import { glbProblem } from '../src/three/glbContainer.ts';
@@ -13,6 +20,7 @@ import { GestureLayer } from '../src/three/gestureLayer.ts';
 import { MixamoBinding } from '../src/three/MixamoBinding.ts';
 import { createMannequin } from '../src/three/mannequin.ts';
 import { poseClip } from '../src/three/poseClip.ts';
+import { parseGltf } from './gltfLoading.ts';
 import type { IdleMotion } from './idle.ts';
 
 /** Seconds one idle fades into the next. */
@@ -132,8 +140,16 @@ export function mannequinModel(rig: Rig): Object3D {
   return createMannequin(rig);
 }
 
-/** Parses an FBX or GLB file into a model scaled to about 1.75 m; the error names the problem. */
-export async function parseCharacter(data: ArrayBuffer, name: string): Promise<Object3D> {
+/**
+ * Parses an FBX or glTF file into a model scaled to about 1.75 m; the error names the problem.
+ * A glTF's compression is decoded with three's own decoders (gltfLoading.ts); basisu textures
+ * need the page's `renderer`.
+ */
+export async function parseCharacter(
+  data: ArrayBuffer,
+  name: string,
+  renderer?: WebGLRenderer,
+): Promise<Object3D> {
   const lower = name.toLowerCase();
   const glb = glbProblem(new Uint8Array(data));
   if (glb) throw new Error(`${name} could not be read as a character: ${glb}`);
@@ -141,7 +157,7 @@ export async function parseCharacter(data: ArrayBuffer, name: string): Promise<O
   try {
     if (lower.endsWith('.fbx')) model = new FBXLoader().parse(data, '');
     else if (lower.endsWith('.glb') || lower.endsWith('.gltf'))
-      model = (await new GLTFLoader().parseAsync(data, '')).scene;
+      model = await parseGltf(data, renderer);
     else throw new Error('only .fbx, .glb and .gltf files can be loaded');
   } catch (e) {
     throw new Error(`${name} could not be read as a character: ${(e as Error).message}`);
@@ -154,8 +170,8 @@ export async function parseCharacter(data: ArrayBuffer, name: string): Promise<O
   return model;
 }
 
-export async function fetchCharacter(url: string): Promise<Object3D> {
+export async function fetchCharacter(url: string, renderer?: WebGLRenderer): Promise<Object3D> {
   const res = await fetch(url);
   if (!res.ok) throw new Error(`cannot load ${url}: HTTP ${res.status}`);
-  return parseCharacter(await res.arrayBuffer(), new URL(url, location.href).pathname);
+  return parseCharacter(await res.arrayBuffer(), new URL(url, location.href).pathname, renderer);
 }

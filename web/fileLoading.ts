@@ -45,7 +45,8 @@ export async function importClipStyle(demo: DemoState, file: File): Promise<void
 
 export async function loadCharacterFile(demo: DemoState, file: File): Promise<void> {
   try {
-    replaceCharacter(demo, 0, await parseCharacter(await file.arrayBuffer(), file.name), file.name);
+    const model = await parseCharacter(await file.arrayBuffer(), file.name, demo.stage.renderer);
+    replaceCharacter(demo, 0, model, file.name);
     status(`Loaded ${file.name}.`);
   } catch (e) {
     status((e as Error).message, true);

@@ -36,7 +36,9 @@ async function main(): Promise<void> {
   loop.start();
   const characterUrl = params.get('character');
   const idleUrl = params.get('idle');
-  const loadingCharacter = settle(characterUrl ? fetchCharacter(characterUrl) : null);
+  const loadingCharacter = settle(
+    characterUrl ? fetchCharacter(characterUrl, demo.stage.renderer) : null,
+  );
   const loadingIdle = settle(idleUrl ? fetchIdle(rig, idleUrl) : null);
   const problems: string[] = [];
   // agent.json before the ONNX files: the characters stand in its rest pose from their first

@@ -15,13 +15,17 @@ const ENTRIES = { rlanimate: 'src/index.ts', 'rlanimate/node': 'src/node.ts' };
 /** Where the example is compiled from, as if it were a file of the repository (never written). */
 const EXAMPLE_PATH = join(repoRoot, 'tests/ts/embedding-example.ts');
 
-/** The page's code: its fenced blocks (the one tagged `ts example` apart) and inline spans. */
+/**
+ * The page's code: its fenced blocks (the one tagged `ts example` apart, and those tagged
+ * `ts three`, which show three.js's own API: its loaders' decoders) and inline spans.
+ */
 function codeOf(markdown: string): { example: string | null; other: string[] } {
   let example: string | null = null;
   const other: string[] = [];
   const prose = markdown.replace(/^```([^\n]*)\n([\s\S]*?)^```\s*$/gm, (_, info, body) => {
-    if (String(info).trim() === 'ts example' && example === null) example = body;
-    else other.push(body);
+    const tag = String(info).trim();
+    if (tag === 'ts example' && example === null) example = body;
+    else if (tag !== 'ts three') other.push(body);
     return '';
   });
   for (const m of prose.matchAll(/`([^`]+)`/g)) other.push(m[1]);
