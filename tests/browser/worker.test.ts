@@ -1,9 +1,9 @@
 /**
  * `worker: true` in Chromium, on the built measurement page (web/bench/): a point gives the
- * in-thread poses and end event, and errors are the in-thread ones. What a frame costs the
- * page's thread either way is the benchmark's (`rlanimate bench --browser`), not a test's: the
- * page is served cross-origin isolated, as the benchmark serves it, so that its timers resolve
- * microseconds.
+ * in-thread poses and end event, also when in-thread sessions came first, and errors are the
+ * in-thread ones. What a frame costs the page's thread either way is the benchmark's
+ * (`rlanimate bench --browser`), not a test's: the page is served cross-origin isolated, as the
+ * benchmark serves it, so that its timers resolve microseconds.
  */
 import { join } from 'node:path';
 import type { Browser, Page } from 'playwright-core';
@@ -67,6 +67,19 @@ describeNeeding(browserMissing(), 'a pool with its models in a Web Worker (Chrom
       ...here.poses.flatMap((p, k) => p.map((v, j) => Math.abs(v - there.poses[k][j]))),
     );
     console.log(`worker vs in-thread, ${here.poses.length} steps: worst difference ${worst}`);
+    expect(worst).toBeLessThan(1e-5);
+    expect(errors).toEqual([]);
+  }, 60_000);
+
+  it('starts after in-thread sessions exist on the page, and gives their poses', async () => {
+    type Trace = { poses: number[][] };
+    // One after the other: the in-thread pool's onnxruntime-web is set up before the worker starts.
+    const here = await bench<Trace>('pointTrace', false, [0.8, 0.4, 1.5], 12);
+    const there = await bench<Trace>('pointTrace', true, [0.8, 0.4, 1.5], 12);
+    expect(there.poses.length).toBe(here.poses.length);
+    const worst = Math.max(
+      ...here.poses.flatMap((p, k) => p.map((v, j) => Math.abs(v - there.poses[k][j]))),
+    );
     expect(worst).toBeLessThan(1e-5);
     expect(errors).toEqual([]);
   }, 60_000);
