@@ -1,12 +1,10 @@
 /**
  * Gestures over an idle (three/gestureLayer.ts) and what it rests on: the binding read back
  * (MixamoBinding.read, the inverse of update), canonical poses as a character's AnimationClip
- * (poseClip) and the procedural idle (breathingIdle), on the mannequin and on a real X Bot.
+ * (poseClip) and the procedural idle (breathingIdle), on the mannequin and on real characters (X
+ * Bot, Y Bot, a Ready Player Me and a VRoid avatar).
  */
-import { readFileSync } from 'node:fs';
-import { join } from 'node:path';
 import { AnimationMixer, Object3D, Vector3 } from 'three';
-import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { describe, expect, it } from 'vitest';
 import { fkRig } from '../../src/rig/fk.ts';
 import { canonicalRig as rig } from '../../src/rig/index.ts';
@@ -19,12 +17,13 @@ import {
   createMannequin,
   poseClip,
 } from '../../src/three/index.ts';
-import { clipsMissing, fileMissing, mixamo } from '../support/mixamoData.ts';
+import {
+  TEST_CHARACTERS,
+  charactersMissing,
+  readCharacterInNode,
+} from '../support/characterFiles.ts';
 import { itNeeding } from '../support/skips.ts';
 import { idleStance, loadTiny } from './tinyAgent.ts';
-
-const xbotPath = join(mixamo, 'characters', 'xbot-002f8d26.glb');
-const xbotMissing = clipsMissing ?? fileMissing(xbotPath);
 
 /** Largest angle (degrees) between two poses' joint rotations, over `joints` (all by default). */
 function worstAngleDeg(a: ArrayLike<number>, b: ArrayLike<number>, joints?: number[]): number {
@@ -62,18 +61,14 @@ describe('MixamoBinding.read', () => {
     ).toBeLessThan(1e-4);
   });
 
-  itNeeding(xbotMissing, 'inverts update on the X Bot GLB', async () => {
-    const b = readFileSync(xbotPath);
-    const gltf = await new GLTFLoader().parseAsync(
-      b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength),
-      '',
-    );
-    const binding = new MixamoBinding(rig, gltf.scene);
-    binding.update(idle[100]);
-    const back = binding.read(new Float64Array(rig.joints.length * 4), stance);
-    const bound = binding.joints.map((j) => j.joint);
-    expect(worstAngleDeg(back, idle[100], bound)).toBeLessThan(1e-3);
-  });
+  for (const c of TEST_CHARACTERS)
+    itNeeding(charactersMissing, `inverts update on ${c.name} (${c.file})`, async () => {
+      const binding = new MixamoBinding(rig, await readCharacterInNode(c.path));
+      binding.update(idle[100]);
+      const back = binding.read(new Float64Array(rig.joints.length * 4), stance);
+      const bound = binding.joints.map((j) => j.joint);
+      expect(worstAngleDeg(back, idle[100], bound)).toBeLessThan(1e-3);
+    });
 
   it('gives the fallback rotation for joints the character lacks', () => {
     const m = createMannequin(rig);
