@@ -1,23 +1,26 @@
 /**
  * The shipped agent's visible finger at the hold, with the aim correction as shipped and without
  * it, for targets in front of a shoulder: near ones (0.3, 0.5 and 0.7 m from it) and ones 1 to
- * 3 m away. In front the correction turns the last degrees onto the target. Near ones are out of
- * its reach: the models bring the hand to about the target, so the index base ends as far from
- * the shoulder as the target is, and a finger there cannot point at it by turning the upper arm
- * (the joint the correction turns); the learned finger then points more than AIM_NONE_DEG off,
- * and the correction fades out, by design, leaving the pose as the models made it.
+ * 3 m away. The models point at both themselves (training's task episodes cover 0.3 to 3 m); near
+ * a target they bend the elbow and point with the fingertip short of it, and the correction turns
+ * the last degrees onto the target at every distance.
  */
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadModels, portrayBatch, type AgentModels } from '../../src/agent/index.ts';
-import { AIM_NONE_DEG } from '../../src/agent/aimCorrection.ts';
 import { directoryReader } from '../../src/agent/nodeReader.ts';
 import { median } from '../../src/eval/summary.ts';
-import { SIDE, INDEX, SHOULDER } from '../../src/metrics/joints.ts';
-import { FRAME_SIZE, apexFrame, fingerErrorDeg } from '../../src/metrics/index.ts';
+import { SIDE, SHOULDER, TIP_SIDE } from '../../src/metrics/joints.ts';
+import { FRAME_SIZE, TIP_FRAME_SIZE, apexFrame, fingerErrorDeg } from '../../src/metrics/index.ts';
 import { canonicalRig as rig, type Arm, type Gesture } from '../../src/rig/index.ts';
 import { shoulderRestPosition } from '../../src/rig/objective.ts';
 import { repoRoot } from '../support/helpers.ts';
+
+/** What the shipped models reach (public/models/README.md), with a small margin. */
+const LEARNED_FAR_DEG = 3; // 2.4 measured
+const LEARNED_NEAR_DEG = 3.5; // 2.7, 2.8 and 2.4 at 0.3, 0.5 and 0.7 m
+/** From 0.5 m the fingertip stops well short (11 cm or more); at 0.3 m by 1 to 6 cm. */
+const SHORT_FROM_HALF_M = 0.08;
 
 const AZIMUTHS = [-40, 0, 40];
 const ELEVATIONS = [-20, 10, 40];
@@ -58,8 +61,8 @@ function ring(distance: number): Target[] {
 interface Hold {
   learned: number;
   corrected: number;
-  /** The index base's distance from the shoulder at the hold over the target's, learned pose. */
-  reach: number;
+  /** How far short of the target's distance from the shoulder the fingertip stops (m), learned. */
+  shortM: number;
 }
 
 describe('the shipped agent at near and far targets in front', () => {
@@ -88,21 +91,22 @@ describe('the shipped agent at near and far targets in front', () => {
     );
     targets.forEach((t, i) => {
       const x = learned[i].positions;
-      const f = apexFrame(x, t.arm) * FRAME_SIZE;
-      const at = (j: number) =>
-        x.data.slice(f + (SIDE[t.arm] + j) * 3, f + (SIDE[t.arm] + j) * 3 + 3);
-      const s = at(SHOULDER);
+      const apex = apexFrame(x, t.arm);
+      const o = apex * FRAME_SIZE + SIDE[t.arm] * 3 + SHOULDER * 3;
+      const s = x.data.slice(o, o + 3);
+      const k = apex * TIP_FRAME_SIZE + TIP_SIDE[t.arm] * 3;
+      const tip = learned[i].tips.data.slice(k, k + 3);
       const from = (p: ArrayLike<number>) => Math.hypot(p[0] - s[0], p[1] - s[1], p[2] - s[2]);
       holds.set(t, {
         learned: fingerErrorDeg(x, learned[i].tips, t.target, t.arm),
         corrected: fingerErrorDeg(corrected[i].positions, corrected[i].tips, t.target, t.arm),
-        reach: from(at(INDEX)) / from(t.target),
+        shortM: from(t.target) - from(tip),
       });
     });
     for (const t of targets) {
       const h = holds.get(t)!;
       console.log(
-        `${t.distance} m ${t.arm.padEnd(5)} az ${String(t.azimuth).padStart(3)} el ${String(t.elevation).padStart(3)}: learned ${h.learned.toFixed(1).padStart(5)}, corrected ${h.corrected.toFixed(1).padStart(5)} degrees; index base at ${h.reach.toFixed(2)} of the target's distance`,
+        `${t.distance} m ${t.arm.padEnd(5)} az ${String(t.azimuth).padStart(3)} el ${String(t.elevation).padStart(3)}: learned ${h.learned.toFixed(1).padStart(5)}, corrected ${h.corrected.toFixed(1).padStart(5)} degrees; fingertip ${(100 * h.shortM).toFixed(0)} cm short of the target`,
       );
     }
   }, 120_000);
@@ -114,41 +118,26 @@ describe('the shipped agent at near and far targets in front', () => {
       `${what} (${hs.length}): median learned ${median(hs.map((h) => h.learned)).toFixed(1)}, corrected ${median(hs.map((h) => h.corrected)).toFixed(1)} degrees; worst corrected ${Math.max(...hs.map((h) => h.corrected)).toFixed(1)}`,
     );
 
-  it('1 to 3 m in front: the corrected finger within 1 degree (median), every one nearer than learned', () => {
+  it('1 to 3 m in front: the learned finger near the target, the corrected one on it', () => {
     const hs = at([1, 2, 3]);
     summary('1 to 3 m', hs);
-    expect(hs.length).toBeGreaterThanOrEqual(6);
-    // The models alone leave several degrees (about 7): the correction is what brings it in.
-    expect(median(hs.map((h) => h.learned))).toBeGreaterThan(3);
-    expect(median(hs.map((h) => h.corrected))).toBeLessThanOrEqual(1);
-    for (const h of hs) {
-      expect(h.corrected).toBeLessThanOrEqual(6);
-      expect(h.corrected).toBeLessThan(h.learned);
-    }
+    expect(hs.length).toBe(54);
+    expect(median(hs.map((h) => h.learned))).toBeLessThanOrEqual(LEARNED_FAR_DEG);
+    expect(median(hs.map((h) => h.corrected))).toBeLessThanOrEqual(0.1);
+    for (const h of hs) expect(h.corrected).toBeLessThanOrEqual(1);
   });
 
-  it('0.7 m: the correction engages where the learned finger is within its band, and helps', () => {
-    const hs = at([0.7]);
-    summary('0.7 m', hs);
-    const inBand = hs.filter((h) => h.learned < AIM_NONE_DEG);
-    expect(inBand.length).toBeGreaterThanOrEqual(12);
-    expect(median(inBand.map((h) => h.corrected))).toBeLessThan(
-      median(inBand.map((h) => h.learned)) - 10,
-    );
-  });
-
-  it('0.3 and 0.5 m: the hand ends at the target, the finger far off it, and the correction fades out', () => {
-    for (const d of [0.3, 0.5]) {
+  it('0.3 to 0.7 m: the elbow bends, the fingertip stops short, and the finger points at it', () => {
+    for (const d of [0.3, 0.5, 0.7]) {
       const hs = at([d]);
       summary(`${d} m`, hs);
-      expect(hs.length).toBeGreaterThanOrEqual(12);
-      // The index base at (or beyond) the target's distance from the shoulder: no turn of the
-      // upper arm alone points a finger there at the target.
-      for (const h of hs) expect(h.reach).toBeGreaterThan(0.9);
-      expect(median(hs.map((h) => h.learned))).toBeGreaterThan(AIM_NONE_DEG);
-      // Beyond the band the correction leaves the pose alone.
-      for (const h of hs.filter((h) => h.learned > AIM_NONE_DEG))
-        expect(h.corrected).toBeCloseTo(h.learned, 6);
+      expect(hs.length).toBe(18);
+      expect(median(hs.map((h) => h.learned))).toBeLessThanOrEqual(LEARNED_NEAR_DEG);
+      expect(median(hs.map((h) => h.corrected))).toBeLessThanOrEqual(0.1);
+      // Never through the target: the fingertip ends nearer the shoulder than the target is.
+      for (const h of hs) expect(h.shortM).toBeGreaterThan(d >= 0.5 ? SHORT_FROM_HALF_M : 0);
+      // At 0.3 m, low and across the body, turning the upper arm leaves 4 degrees (one target).
+      for (const h of hs) expect(h.corrected).toBeLessThanOrEqual(d >= 0.5 ? 1 : 5);
     }
   });
 });
