@@ -1,8 +1,9 @@
 /**
  * The pose a binding shows, from an action: the start pose's rotations outside the action, the
- * decoded action joints, then the presentation layers the models never see: the eyes (gaze), the
- * gesturing hand's fingers (hand shape) and, optionally, the last degrees of a point (aim
- * correction). The agent pool and the batch portrayer both show poses through this.
+ * decoded action joints, then the presentation layers the models never see: a point's head turn
+ * toward its target, the eyes (gaze), the gesturing hand's fingers (hand shape) and, optionally,
+ * the last degrees of a point (aim correction). The agent pool and the batch portrayer both show
+ * poses through this.
  */
 import { setActionJoints, type ActionCodec } from '../rig/codec.ts';
 import { createPoseBuffers, fkRig, type PoseBuffers } from '../rig/fk.ts';
@@ -11,11 +12,13 @@ import type { Vec } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
 import { AimCorrector } from './aimCorrection.ts';
 import { GazeLayer } from './gaze.ts';
+import { HeadTurn } from './headTurn.ts';
 import { applyHandShape, handShapeWeight, parseHandShapes, type HandShapes } from './handShape.ts';
 import type { AgentManifest } from './manifest.ts';
 
 export class DisplayLayers {
   private readonly gaze: GazeLayer;
+  private readonly headTurn: HeadTurn;
   private readonly handShapes: HandShapes | null;
   private readonly aim: AimCorrector | null;
   private readonly fk: PoseBuffers;
@@ -27,6 +30,7 @@ export class DisplayLayers {
     aimCorrection: boolean,
   ) {
     this.gaze = new GazeLayer(rig);
+    this.headTurn = new HeadTurn(rig);
     this.handShapes = manifest.handShapes ? parseHandShapes(rig, manifest.handShapes) : null;
     this.aim = aimCorrection ? new AimCorrector(rig) : null;
     this.fk = createPoseBuffers(rig.joints.length);
@@ -56,7 +60,12 @@ export class DisplayLayers {
     setActionJoints(this.codec, action, out);
     if (!gesture) return;
     const target = gesture.type === 'point' ? gesture.target : null;
-    this.gaze.apply(out, fkRig(this.rig, out, this.fk), target, handShapeWeight(progress));
+    const weight = handShapeWeight(progress);
+    if (target && weight > 0) {
+      this.headTurn.apply(out, fkRig(this.rig, out, this.fk), target, weight);
+    }
+    // The eyes from the head as turned.
+    this.gaze.apply(out, fkRig(this.rig, out, this.fk), target, weight);
     if (this.handShapes) applyHandShape(this.handShapes, gesture.type, gesture.arm, progress, out);
     if (this.aim && target) this.aim.apply(out, gesture.arm, target, progress);
   }

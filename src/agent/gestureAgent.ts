@@ -6,10 +6,20 @@
 import { ACTION_SIZE, type ActionCodec } from '../rig/codec.ts';
 import { gestureCues } from '../rig/cues.ts';
 import { DESCRIPTION_SIZE, describeLocalPose } from '../rig/description.ts';
-import { gestureHead, pointDirection, type Arm, type Gesture } from '../rig/objective.ts';
+import {
+  gestureHead,
+  pointDirection,
+  shoulderRestPosition,
+  type Arm,
+  type Gesture,
+} from '../rig/objective.ts';
 import { blendPoses } from '../rig/pose.ts';
 import type { Rig } from '../rig/rig.ts';
 import type { ConditionLayout } from './condition.ts';
+import { holdStep, holdSteps, type Hold } from './hold.ts';
+import { HoldPose } from './holdPose.ts';
+import { TargetReader, checkTarget, isMovingTarget, type PointTarget } from './pointTarget.ts';
+import { shown } from './shown.ts';
 import { checkStartPose, startAction } from './startPose.ts';
 import type { StyleTable } from './styles.ts';
 import { Turn, toHeadingFrame, turnFor } from './turning.ts';
@@ -26,8 +36,17 @@ interface GestureOptions {
 }
 
 export interface PointOptions extends GestureOptions {
-  /** The embedder's root frame (the character's at heading 0), metres. */
-  target: ArrayLike<number>;
+  /**
+   * The embedder's root frame (the character's at heading 0), metres: three numbers, or a
+   * moving target read at every step while the point reaches and holds (a function returning
+   * them, or an object with getWorldPosition such as a three.js Object3D: agent/pointTarget.ts).
+   */
+  target: PointTarget;
+  /**
+   * Seconds to hold the point at its hold phase (0 to MAX_HOLD_S), or 'until-release' to hold
+   * until agent.release(); none when omitted.
+   */
+  hold?: Hold;
   /** Defaults to the side the target is on (the character's left is +X). */
   arm?: Arm;
   /**
@@ -57,27 +76,6 @@ export function pointGesture(rig: Rig, target: ArrayLike<number>, arm?: Arm): Ge
   return { type: 'point', target: Array.from(t), arm: side };
 }
 
-/** A value as a reader would write it: NaN and Infinity as themselves, not JSON's null. */
-export function shown(value: unknown): string {
-  if (typeof value === 'number') return String(value);
-  if (Array.isArray(value) || ArrayBuffer.isView(value))
-    return `[${Array.from(value as ArrayLike<unknown>, shown).join(', ')}]`;
-  if (value === undefined || typeof value === 'function') return String(value);
-  try {
-    return JSON.stringify(value) ?? String(value);
-  } catch {
-    return String(value);
-  }
-}
-
-function checkTarget(t: ArrayLike<number>): ArrayLike<number> {
-  const numbers =
-    (Array.isArray(t) || ArrayBuffer.isView(t)) && (t as ArrayLike<unknown>).length === 3;
-  if (!numbers || !Array.from(t).every((v) => typeof v === 'number' && Number.isFinite(v)))
-    throw new Error(`point: target must be three finite numbers, not ${shown(t)}`);
-  return t;
-}
-
 function checkOptions(call: 'point' | 'wave', options: unknown, example: string): void {
   if (typeof options !== 'object' || options === null || Array.isArray(options))
     throw new Error(`${call}: options must be an object such as ${example}, not ${shown(options)}`);
@@ -85,11 +83,15 @@ function checkOptions(call: 'point' | 'wave', options: unknown, example: string)
 
 export interface GestureEnd {
   gesture: Gesture;
-  /** The gesture's own steps taken, the turn before a point apart. */
+  /** The gesture's own steps taken (its hold's included), the turn before a point apart. */
   frames: number;
+  /** The steps a point held for (0 where it did not hold). */
+  heldFrames: number;
   /** The steps spent turning before a point (0 where it did not turn). */
   turnFrames: number;
   interrupted: boolean;
+  /** Why a moving target stopped being followed (its function threw, say); null where it did not. */
+  error: Error | null;
 }
 
 /** What an agent needs of its pool (an interface, so that this module does not import the pool). */
@@ -101,6 +103,8 @@ export interface AgentHost {
   readonly defaultFrames: { point: number; wave: number };
   /** The joints a step may change; the rest hold the stance. */
   readonly movingJoints: Int32Array;
+  /** Whether the pool turns pointing arms the last degrees onto their targets (a held point too). */
+  readonly aimCorrection: boolean;
 }
 
 interface Pending {
@@ -112,11 +116,20 @@ interface Pending {
   startPose: Float64Array | null;
   /** The heading a point is made from (turned to first where the agent faces elsewhere); null for a wave. */
   heading: number | null;
+  /** Steps to hold at the hold phase (Infinity until release; 0 for none). */
+  hold: number;
+  /** A moving target, read at every step until the hold ends; null for a fixed one. */
+  follow: TargetReader | null;
 }
 
 export interface ActiveGesture extends Pending {
-  /** Steps taken, 0..frames. */
+  /** Steps of progress taken, 0..frames; held at `holdAt` while the point holds. */
   t: number;
+  /** The step a point holds at, and the steps it has held. */
+  holdAt: number;
+  held: number;
+  /** Why the moving target stopped being followed, or null. */
+  error: Error | null;
   /** Steps of the turn before the gesture (0 where none), and those taken. */
   turnFrames: number;
   turned: number;
@@ -149,6 +162,12 @@ export class GestureAgent {
   /** The active gesture has not been stepped yet: its start and condition are still to be taken. */
   private fresh = false;
   private queue: Pending[] = [];
+  /** The active point's shoulder at rest, where it follows a moving target; and that target now. */
+  private shoulder: Float64Array | null = null;
+  private readonly followed = new Float64Array(3);
+  private readonly direction = new Float64Array(3);
+  /** What a hold shows (made at the agent's first hold). */
+  private holdPose: HoldPose | null = null;
   private listeners: ((e: GestureEnd) => void)[] = [];
 
   constructor(
@@ -171,7 +190,11 @@ export class GestureAgent {
    */
   point(options: PointOptions, queue = false): Gesture {
     checkOptions('point', options, '{ target: [x, y, z] }');
-    const t = checkTarget(options.target);
+    const hold = holdSteps(options.hold, this.host.rig.fps);
+    const follow = isMovingTarget(options.target)
+      ? new TargetReader(options.target, this.host.rig.rootHeight)
+      : null;
+    const t = follow ? follow.read() : checkTarget(options.target);
     // A queued point starts where the gestures before it leave the character facing.
     const from = queue && this.active ? this.plannedHeading() : this.heading;
     const here = toHeadingFrame(t, from);
@@ -185,6 +208,8 @@ export class GestureAgent {
       options,
       queue,
       heading,
+      hold,
+      follow,
     );
   }
 
@@ -197,7 +222,18 @@ export class GestureAgent {
       options,
       queue,
       null,
+      0,
+      null,
     );
+  }
+
+  /**
+   * Ends the current point's hold (one until release, or a timed one early): it runs on from its
+   * hold phase to its end. A point not yet at its hold does not hold. Nothing else changes.
+   */
+  release(): void {
+    const a = this.active;
+    if (a && a.hold > a.held) a.hold = a.held;
   }
 
   /** Called with each gesture that ends or is interrupted. Returns a function that unsubscribes. */
@@ -233,6 +269,8 @@ export class GestureAgent {
     options: GestureOptions,
     queue: boolean,
     heading: number | null,
+    hold: number,
+    follow: TargetReader | null,
   ): Gesture {
     if (!Number.isInteger(frames) || frames < 2 || frames > 3000)
       throw new Error(`frames must be an integer from 2 to 3000, not ${frames}`);
@@ -247,6 +285,8 @@ export class GestureAgent {
       startPose:
         options.startPose === undefined ? null : checkStartPose(host.rig, options.startPose),
       heading,
+      hold,
+      follow,
     };
     if (queue && this.active) {
       this.queue.push(pending);
@@ -270,7 +310,16 @@ export class GestureAgent {
       p.heading === null || p.heading === this.heading
         ? null
         : new Turn(this.heading, p.heading, this.host.rig.fps);
-    this.active = { ...p, t: 0, turnFrames: this.turn?.frames ?? 0, turned: 0 };
+    this.active = {
+      ...p,
+      t: 0,
+      turnFrames: this.turn?.frames ?? 0,
+      turned: 0,
+      holdAt: holdStep(p.frames),
+      held: 0,
+      error: null,
+    };
+    this.shoulder = p.follow ? shoulderRestPosition(this.host.rig, p.gesture.arm) : null;
     this.fresh = true;
   }
 
@@ -348,8 +397,99 @@ export class GestureAgent {
       blendPoses(this.previousPose, this.pose, fraction, this.displayPose, this.host.movingJoints);
   }
 
+  /**
+   * @internal at each step the models take of the active gesture: reads a moving target (while
+   * the point reaches), then advances its progress.
+   */
+  progressStep(): void {
+    const a = this.active!;
+    if (a.follow && a.t < a.holdAt) this.follow(a);
+    a.t += 1;
+  }
+
+  /**
+   * @internal at a step, before the models': true where the active point holds and this step
+   * is one of its hold (the models are not stepped for it: HoldPose shows the hold); false
+   * where the models step it. A moving target is read first: one that fails ends the hold.
+   */
+  holdStep(): boolean {
+    const a = this.active;
+    if (!a || a.gesture.type !== 'point' || a.t !== a.holdAt || a.held >= a.hold) return false;
+    if (a.follow) this.follow(a);
+    if (a.held >= a.hold) return false;
+    const rig = this.host.rig;
+    const hold = (this.holdPose ??= new HoldPose(rig, this.host.aimCorrection));
+    if (a.held === 0) hold.begin(this.pose, a.gesture.target);
+    a.held += 1;
+    const g = a.gesture;
+    hold.hold(this.pose, this.description, g.arm, g.target, a.held, rig.fps, a.t / a.frames);
+    return true;
+  }
+
+  /**
+   * @internal after a step of the models: where the point held and its target moved meanwhile,
+   * the release's first poses keep some of the hold's swing of the arm (HoldPose.release).
+   */
+  finishStep(): void {
+    const a = this.active;
+    if (!a || a.held === 0 || !this.holdPose || a.gesture.type !== 'point' || !this.takesStep)
+      return;
+    const g = a.gesture;
+    const k = a.t - a.holdAt;
+    const fps = this.host.rig.fps;
+    this.holdPose.release(this.pose, this.description, g.arm, g.target, k, fps, a.t / a.frames);
+  }
+
+  /**
+   * The moving target now, into the gesture's target (the root frame of its heading) and its
+   * objective's direction. A target that cannot be read, or that has gone behind the character
+   * or to its shoulder, is followed no further: the hold ends there and the point runs on to its
+   * end at the last target, its end event carrying the error.
+   */
+  private follow(a: ActiveGesture): void {
+    const p = this.followed;
+    try {
+      const w = a.follow!.read();
+      const c = Math.cos(a.heading ?? 0),
+        s = Math.sin(a.heading ?? 0);
+      p[0] = w[0] * c - w[2] * s;
+      p[1] = w[1];
+      p[2] = w[0] * s + w[2] * c;
+      this.aimDirection(p);
+    } catch (err) {
+      a.error = err instanceof Error ? err : new Error(String(err));
+      a.follow = null;
+      a.hold = a.held;
+      return;
+    }
+    if (a.gesture.type !== 'point') return;
+    // The gesture's own array (pointGesture's copy), updated in place.
+    const target = a.gesture.target as number[];
+    for (let k = 0; k < 3; k++) target[k] = p[k];
+    for (let k = 0; k < 3; k++) a.head[2 + k] = this.direction[k];
+  }
+
+  /** The unit vector from the pointing shoulder's rest position to `p`, as pointGesture checks it. */
+  private aimDirection(p: Float64Array): void {
+    const s = this.shoulder!,
+      d = this.direction;
+    for (let k = 0; k < 3; k++) d[k] = p[k] - s[k];
+    const n = Math.hypot(d[0], d[1], d[2]);
+    if (n < 1e-3)
+      throw new Error('point: the target moved to the shoulder: no direction to point in');
+    for (let k = 0; k < 3; k++) d[k] /= n;
+    if (d[2] < -0.35) throw new Error('point: the target moved behind the character');
+  }
+
   private emit(a: ActiveGesture, interrupted: boolean): void {
-    const e = { gesture: a.gesture, frames: a.t, turnFrames: a.turned, interrupted };
+    const e = {
+      gesture: a.gesture,
+      frames: a.t + a.held,
+      heldFrames: a.held,
+      turnFrames: a.turned,
+      interrupted,
+      error: a.error,
+    };
     for (const l of this.listeners) l(e);
   }
 }

@@ -6,3 +6,6 @@ export * from './fitStyle.ts';
 export type { StyleEntry, StyleListing } from './styles.ts';
 export * from './defaultModels.ts';
 export { BODY_RADIUS_M, TURN_EASE_S, TURN_RATE_DEG_S, TURN_THRESHOLD_DEG } from './turning.ts';
+export { HOLD_PHASE, MAX_HOLD_S, type Hold } from './hold.ts';
+export type { PointTarget } from './pointTarget.ts';
+export { HEAD_PITCH_LIMIT_DEG, HEAD_YAW_LIMIT_DEG } from './headTurn.ts';

@@ -54,6 +54,7 @@ export class AgentPool implements AgentHost {
   /** The manifest's rest pose [J * 4], where every agent begins. */
   readonly restPose: Float64Array;
   readonly movingJoints: Int32Array;
+  readonly aimCorrection: boolean;
   private readonly clock: StepClock;
   private readonly n: number;
   /** The latest actions [N * ACTION_SIZE]. */
@@ -87,6 +88,7 @@ export class AgentPool implements AgentHost {
     this.conditionLayout = new ConditionLayout(m);
     this.restPose = restPoseOf(m, rig);
     this.movingJoints = engine.movingJoints;
+    this.aimCorrection = options.aimCorrection === true;
     this.clock = new StepClock(1 / m.fps, options.maxStepsPerUpdate ?? 8);
     this.actions = new Float32Array(this.n * ACTION_SIZE);
     this.batch = new BatchWriter(this.n, this.conditionLayout.size, this.restPose.length);
@@ -251,8 +253,9 @@ export class AgentPool implements AgentHost {
     stepping.length = 0;
     for (const agent of this.agents) {
       agent.beginStep();
-      // An agent turning before a point holds its pose: the models start once it faces the target.
-      if (agent.active && !agent.turnStep()) stepping.push(agent);
+      // An agent turning before a point holds its pose: the models start once it faces the
+      // target. One holding a point shows its hold without them (agent/holdPose.ts).
+      if (agent.active && !agent.turnStep() && !agent.holdStep()) stepping.push(agent);
     }
     if (stepping.length === 0) return void (this.mainThreadMs += performance.now() - t);
     const batch = this.batch;
@@ -260,7 +263,7 @@ export class AgentPool implements AgentHost {
     for (const agent of stepping) {
       const start = agent.takeStart();
       const a = agent.active!;
-      a.t += 1;
+      agent.progressStep(); // a moving target read, the progress advanced
       const k = batch.add(agent.index, agent.condition, a.gesture, a.t / a.frames);
       if (start) batch.reset(k, start, agent.stance);
       const objective = batch.objective(k);
@@ -273,6 +276,7 @@ export class AgentPool implements AgentHost {
     const out = await running;
     t = performance.now();
     this.applyOutput(stepping, out);
+    for (const agent of stepping) agent.finishStep();
     for (const l of this.stepListeners) l(stepping);
     for (const agent of stepping) agent.advance();
     this.mainThreadMs += performance.now() - t;
