@@ -7,13 +7,19 @@
  * (three/boneNames.ts); fingers that end at Index3 get a tip on the line of their last segment
  * (three/fingerTips.ts). `read` is the inverse: the pose the bones are in (an AnimationMixer's,
  * say) as canonical local rotations. `update(pose, heading)` also turns the character about its
- * own up axis by an agent's heading (agent/turning.ts). Nothing allocates per frame.
+ * own up axis by an agent's heading (agent/turning.ts). `show(agent)` does both from an agent and
+ * finishes its points on the character's own finger (three/fingerAim.ts); `targetFromWorld` and
+ * `targetToWorld` convert between the world and the agent's frame, which is the character's own:
+ * its hips at the origin, its facing when bound, scaled from its hip height to the rig's.
+ * Nothing allocates per frame.
  */
 import { Object3D, Quaternion, Vector3 } from 'three';
+import type { GestureAgent } from '../agent/gestureAgent.ts';
 import { inv, mul, normalize, type Vec } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
 import { findSkeleton } from './boneNames.ts';
 import { EXTENDED_TIP, extendFingerTips } from './fingerTips.ts';
+import { FingerAim } from './fingerAim.ts';
 
 /** Joints a character must have to point and wave. */
 export const REQUIRED_BONES = [
@@ -28,6 +34,7 @@ export const REQUIRED_BONES = [
 ];
 
 const _q = new Quaternion();
+const _v = new Vector3();
 const _turn = new Quaternion();
 const UP = new Vector3(0, 1, 0);
 const _inverse = new Float64Array(4);
@@ -55,6 +62,10 @@ export class MixamoBinding {
   private readonly slotOf: Int32Array;
   /** The heading the root is turned by, from the rotation it had when bound. */
   private heading = 0;
+  /** The hips at rest in the root's own frame, and the scale from that frame to the rig's metres. */
+  private readonly hips = new Vector3();
+  private readonly toRig: number;
+  private fingerAim: FingerAim | null = null;
 
   /** Binds `root` (a loaded character or the default mannequin) in its current, rest pose. */
   constructor(
@@ -114,6 +125,60 @@ export class MixamoBinding {
     this.global = new Float64Array(rig.joints.length * 4);
     this.world = this.joints.map(() => new Quaternion());
     this.slotOf = Int32Array.from(rig.joints, (_, j) => slot.get(j) ?? -1);
+    root.worldToLocal(bones.get('Hips')!.getWorldPosition(this.hips));
+    this.toRig = rig.rootHeight / this.hips.y;
+  }
+
+  /**
+   * Poses the character as `agent` shows it (its displayPose and displayHeading) and finishes a
+   * point on the character's own finger, which then points as the canonical rig's does: on the
+   * target with the pool's aimCorrection. Once a frame, after pool.update().
+   */
+  show(agent: GestureAgent): void {
+    if (agent.rig !== this.rig) throw new Error('the binding and the agent are on different rigs');
+    this.update(agent.displayPose, agent.displayHeading);
+    this.fingerAim ??= new FingerAim(this, this.targetToWorld);
+    this.fingerAim.finish(agent, 1);
+  }
+
+  /**
+   * A world point as a point's target in the agent's frame (its root frame at heading 0): metres
+   * of the rig from the character's hips, +Z its facing when bound, scaled by the rig's hip height
+   * over the character's. Allocates the array it returns, unless given `out`.
+   */
+  targetFromWorld(world: Vector3, out: number[] = [0, 0, 0]): [number, number, number] {
+    this.checkStanding();
+    this.root.updateWorldMatrix(true, false);
+    const p = this.root.worldToLocal(_v.copy(world));
+    // Back from the heading the root is turned by to the frame it had when bound.
+    const c = Math.cos(this.heading),
+      s = Math.sin(this.heading);
+    const x = p.x * c + p.z * s,
+      z = -p.x * s + p.z * c;
+    out[0] = (x - this.hips.x) * this.toRig;
+    out[1] = (p.y - this.hips.y) * this.toRig;
+    out[2] = (z - this.hips.z) * this.toRig;
+    return out as [number, number, number];
+  }
+
+  /** The inverse of targetFromWorld, into `out` (a TargetToWorld for FingerAim); allocates nothing. */
+  readonly targetToWorld = (target: ArrayLike<number>, out: Vector3): Vector3 => {
+    this.checkStanding();
+    const x = target[0] / this.toRig + this.hips.x,
+      z = target[2] / this.toRig + this.hips.z;
+    const c = Math.cos(this.heading),
+      s = Math.sin(this.heading);
+    out.set(x * c - z * s, target[1] / this.toRig + this.hips.y, x * s + z * c);
+    this.root.updateWorldMatrix(true, false);
+    return this.root.localToWorld(out);
+  };
+
+  /** The agent's frame needs the hips above the root's origin, where the feet stand. */
+  private checkStanding(): void {
+    if (!(this.hips.y > 0))
+      throw new Error(
+        `the character's hips are not above its root (${this.hips.y} on the root's up axis): stand it with its feet at the root's origin`,
+      );
   }
 
   /**

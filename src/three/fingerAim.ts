@@ -14,9 +14,17 @@
  */
 import { Quaternion, Vector3, type Object3D } from 'three';
 import { aimWeight } from '../agent/aimCorrection.ts';
+import type { GestureAgent } from '../agent/gestureAgent.ts';
 import { createPoseBuffers, fkRig, type PoseBuffers } from '../rig/fk.ts';
 import type { Arm, Gesture } from '../rig/objective.ts';
-import type { MixamoBinding } from './MixamoBinding.ts';
+import type { Rig } from '../rig/rig.ts';
+
+/** What the finish reads of a binding (a MixamoBinding, which owns one: no import back to it). */
+export interface BoundBones {
+  readonly rig: Rig;
+  readonly root: Object3D;
+  readonly joints: readonly { readonly joint: number; readonly bone: Object3D }[];
+}
 
 /** Where a point's target (the agent's root frame at heading 0) is in the world, written to `out`. */
 export type TargetToWorld = (target: ArrayLike<number>, out: Vector3) => Vector3;
@@ -54,7 +62,7 @@ export class FingerAim {
   private weight = 0;
 
   constructor(
-    readonly binding: MixamoBinding,
+    readonly binding: BoundBones,
     private readonly toWorld: TargetToWorld,
   ) {
     const rig = binding.rig;
@@ -78,6 +86,17 @@ export class FingerAim {
     };
     this.arms = { left: armOf('left'), right: armOf('right') };
     this.fk = createPoseBuffers(rig.joints.length);
+  }
+
+  /**
+   * After binding.update() with the agent's displayPose: finishes the agent's active point, once
+   * its turn is done, at `share` of the character's pose. Returns the weight applied (0: none).
+   */
+  finish(agent: GestureAgent, share: number): number {
+    const a = agent.active;
+    // While a point turns to its target the character faces between headings, away from it.
+    if (!a || a.turned < a.turnFrames) return 0;
+    return this.apply(agent.displayPose, a.gesture, a.heading ?? 0, share, a.t / a.frames);
   }
 
   /**

@@ -129,10 +129,7 @@ export class GestureLayer {
     for (let c = 0; c < 4; c++) this.shown[this.root * 4 + c] = this.clip[this.root * 4 + c];
     this.binding.update(this.shown);
     this.overwritten = true;
-    const a = this.agent.active;
-    // While a point turns to its target the character faces between headings, away from it.
-    if (this.fingerAim && a && a.turned >= a.turnFrames)
-      this.fingerAim.apply(this.agent.displayPose, a.gesture, a.heading ?? 0, w, a.t / a.frames);
+    this.fingerAim?.finish(this.agent, w);
   }
 
   /**

@@ -7,6 +7,7 @@
 import { Vector3 } from 'three';
 import { describe, expect, it } from 'vitest';
 import { FINGER_RAY } from '../../src/agent/aimCorrection.ts';
+import type { GestureAgent } from '../../src/agent/gestureAgent.ts';
 import { aimArm } from '../../src/rig/aim.ts';
 import { canonicalRig as rig } from '../../src/rig/index.ts';
 import type { Gesture } from '../../src/rig/objective.ts';
@@ -82,5 +83,61 @@ describe('FingerAim', () => {
     const hanging = upperArm(binding);
     expect(aim.apply(resting, point, 0, 1, 0.5)).toBe(0);
     expect(upperArm(binding)).toEqual(hanging);
+  });
+});
+
+describe("MixamoBinding: the agent's frame and show(agent)", () => {
+  /** The longer-armed mannequin, 1.2 times the rig's size, standing away from the origin, turned. */
+  function placed() {
+    const m = createMannequin(rig);
+    for (const name of ['RightHand', 'RightHandIndex2'])
+      m.getObjectByName(`mixamorig:${name}`)!.position.multiplyScalar(1.35);
+    m.scale.setScalar(1.2);
+    m.position.set(0.5, 0, -0.3);
+    m.rotation.y = 0.3;
+    m.updateMatrixWorld(true);
+    return { m, binding: new MixamoBinding(rig, m) };
+  }
+
+  it('puts a world point in the agent frame, from the hips and at the rig’s size, and back', () => {
+    const { binding } = placed();
+    const hips = binding.worldPosition('Hips', new Vector3());
+    binding.targetFromWorld(hips).forEach((v) => expect(v).toBeCloseTo(0, 9));
+    // 1.2 m ahead of the character as bound is 1 m of the rig, whatever heading it has turned to.
+    binding.applyHeading(0.8);
+    const ahead = new Vector3(Math.sin(0.3), 0, Math.cos(0.3)).multiplyScalar(1.2).add(hips);
+    const t = binding.targetFromWorld(ahead);
+    [0, 0, 1].forEach((v, k) => expect(t[k]).toBeCloseTo(v, 9));
+    const p = new Vector3(-0.4, 1.7, 2.1);
+    const back = binding.targetToWorld(binding.targetFromWorld(p), new Vector3());
+    expect(back.distanceTo(p)).toBeLessThan(1e-9);
+  });
+
+  it('show(agent) poses the character and finishes the point on its own finger', () => {
+    const { binding } = placed();
+    const pose = aimedPose();
+    const agent = {
+      rig,
+      displayPose: pose,
+      displayHeading: 0,
+      active: { gesture: point, heading: 0, t: 15, frames: 30, turned: 0, turnFrames: 0 },
+    } as unknown as GestureAgent;
+    const target = binding.targetToWorld(TARGET, new Vector3());
+    const ownError = () => {
+      binding.root.updateMatrixWorld(true);
+      const base = binding.worldPosition('RightHandIndex1', new Vector3());
+      const tip = binding.worldPosition('RightHandIndex4', new Vector3());
+      return (tip.sub(base).angleTo(target.clone().sub(base)) * 180) / Math.PI;
+    };
+    binding.update(pose, 0);
+    const bound = ownError();
+    binding.show(agent);
+    const shown = ownError();
+    console.log(`show(agent): ${bound.toFixed(2)} deg posed alone, ${shown.toFixed(3)} deg shown`);
+    expect(bound).toBeGreaterThan(0.4);
+    expect(shown).toBeLessThan(0.1);
+    // While the point still turns to its target, the finish waits.
+    binding.show({ ...agent, active: { ...agent.active!, turnFrames: 10 } } as GestureAgent);
+    expect(ownError()).toBeCloseTo(bound, 6);
   });
 });

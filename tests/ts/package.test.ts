@@ -22,11 +22,23 @@ import { preview } from 'vite';
 import { chromiumMissing, closePreview, launchChromium } from '../support/chromium.ts';
 import { repoRoot } from '../support/helpers.ts';
 import { itNeeding } from '../support/skips.ts';
+import { clickAndMeasure, openGuidePage, stageGuidePage } from '../support/completePage.ts';
+import { fileMissing, mixamo } from '../support/mixamoData.ts';
 
 const lib = join(repoRoot, 'dist/lib');
 const missingChromium = chromiumMissing();
 const work = mkdtempSync(join(tmpdir(), 'rlanimate-package-'));
 const app = join(work, 'app');
+/** The guide's page's character: Mixamo's X Bot, read from the shared data by path. */
+const XBOT = join(mixamo, 'characters/xbot-002f8d26.glb');
+const COLD_LOADS = 5;
+/** Where the guide's page is clicked: points on its click plane, 1.5 m in front of the character. */
+const GUIDE_CLICKS: [number, number, number][] = [
+  [0.6, 1.4, 1.5],
+  [-0.6, 1.2, 1.5],
+  [0.3, 0.8, 1.5],
+  [-0.3, 1.7, 1.5],
+];
 /** What the application installs beside the package, from this repository. */
 const LINKED = ['vite', 'three', 'onnxruntime-web', 'tsx'];
 
@@ -138,6 +150,66 @@ describe('the packed package, installed into an empty Vite project', () => {
       }
     },
     120_000,
+  );
+
+  itNeeding(
+    (missingChromium && `the guide's page runs in Chromium: ${missingChromium}`) ||
+      fileMissing(XBOT),
+    "the guide's complete page, built as written with X Bot as its character: no console error in 5 cold loads, and X Bot's own finger within 1 degree at the hold",
+    async () => {
+      const dir = stageGuidePage(app, XBOT);
+      expectOk(
+        run('node', ['node_modules/vite/bin/vite.js', 'build', 'page', '--logLevel', 'warn']),
+      );
+      const server = await preview({
+        root: dir,
+        configFile: false,
+        preview: { port: 0, host: '127.0.0.1' },
+        logLevel: 'error',
+      });
+      const browser = await launchChromium();
+      const errors: string[] = [];
+      const began = Date.now();
+      try {
+        for (let load = 0; load < COLD_LOADS; load++) {
+          // A fresh context each time: nothing cached, as a first visit.
+          const context = await browser.newContext({
+            viewport: { width: 400, height: 300 }, // few pixels: software WebGL draws them
+          });
+          const page = await context.newPage();
+          page.on('pageerror', (e) => errors.push(`load ${load + 1}: ${e}`));
+          page.on(
+            'console',
+            (m) =>
+              m.type() === 'error' &&
+              errors.push(`load ${load + 1}: ${m.text()} (${m.location().url})`),
+          );
+          await openGuidePage(page, server.resolvedUrls!.local[0]).catch((e: Error) => {
+            throw new Error(`load ${load + 1}: ${e.message}; the page said: ${errors.join('; ')}`);
+          });
+          // The first load is clicked and measured; the others load, draw and take a click.
+          if (load > 0) await clickAndMeasure(page, GUIDE_CLICKS[0], 1, 5);
+          else
+            for (const world of GUIDE_CLICKS) {
+              const m = await clickAndMeasure(page, world, 3.5);
+              console.log(
+                `guide's page, X Bot, click at (${world.join(', ')}): ${m.arm} finger ${m.holdDeg.toFixed(2)} deg off at the hold, ${m.closestDeg.toFixed(2)} at its closest (${m.frames} frames in ${m.seconds.toFixed(1)} s)`,
+              );
+              expect(m.holdDeg, `click at ${world.join(', ')}`).toBeLessThan(1);
+            }
+          await context.close();
+          console.log(
+            `guide's page: load ${load + 1} done at ${((Date.now() - began) / 1000).toFixed(0)} s`,
+          );
+        }
+        console.log(`guide's page: ${errors.length} console errors in ${COLD_LOADS} cold loads`);
+        expect(errors).toEqual([]);
+      } finally {
+        await browser.close();
+        await closePreview(server);
+      }
+    },
+    420_000,
   );
 
   it('in Node, loads the default agent from the installed package and points with it', () => {
