@@ -68,7 +68,9 @@ const idle = poseClip(
   'idle',
 ); // RLAnimate
 mixer.clipAction(idle).play();
-const layer = new GestureLayer(binding, mixer, agent); // RLAnimate
+// fingerAim: each point finished on the character's own finger (binding.targetToWorld places
+// a target in the world, as the character's hips and size put it).
+const layer = new GestureLayer(binding, mixer, agent, { fingerAim: binding.targetToWorld }); // RLAnimate
 note.textContent = 'Click the floor, or the air in front of the character, to point there.'; // it turns to a spot behind it
 
 // A click lands on the floor, or, above the horizon, on an upright plane 1.5 m in front of the
@@ -88,8 +90,8 @@ canvas.addEventListener('click', (e) => {
     camera,
   );
   const p = landing(ray.ray);
-  // The agent's frame: metres from the hips, +Z ahead of the character.
-  const target: [number, number, number] = [p.x, p.y - canonicalRig.rootHeight, p.z];
+  // The agent's frame: metres from the hips, +Z ahead of the character as it was bound.
+  const target = binding.targetFromWorld(p); // RLAnimate
   try {
     // turn: a spot behind the character or far to its side is turned to first.
     pointing = layer.point({ target, turn: true }); // RLAnimate
