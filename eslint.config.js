@@ -1,6 +1,11 @@
 import js from '@eslint/js';
 import tseslint from 'typescript-eslint';
 
+/** A module of src/ behind the package's entries (src/index.ts, src/tools.ts, src/node.ts). */
+const DEEP_IMPORT = '(^|[/])src[/](?!(index|tools|node)[.]ts$)';
+const ENTRIES_ONLY =
+  "Import from the package's entries: src/index.ts ('rlanimate'), src/tools.ts ('rlanimate/tools') or src/node.ts ('rlanimate/node').";
+
 export default tseslint.config(
   {
     ignores: ['dist', 'node_modules', '.venv', 'coverage', 'public', 'training', 'data', 'reports'],
@@ -13,6 +18,24 @@ export default tseslint.config(
     },
     rules: {
       '@typescript-eslint/no-unused-vars': ['error', { argsIgnorePattern: '^_' }],
+    },
+  },
+  {
+    // The demo is one user of the package: it imports the package's entries (src/index.ts,
+    // src/tools.ts, src/node.ts), never a module behind them, so an embedder can do all it does.
+    files: ['web/**/*.ts'],
+    rules: {
+      'no-restricted-imports': [
+        'error',
+        {
+          patterns: [{ regex: DEEP_IMPORT, message: ENTRIES_ONLY }],
+        },
+      ],
+      'no-restricted-syntax': [
+        'error',
+        // no-restricted-imports leaves out import(): the same rule for it.
+        { selector: `ImportExpression > Literal[value=/${DEEP_IMPORT}/]`, message: ENTRIES_ONLY },
+      ],
     },
   },
   {

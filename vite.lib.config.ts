@@ -48,7 +48,11 @@ const shipWorker: Plugin = {
   },
 };
 
-const ENTRIES: Record<string, string> = { rlanimate: 'src/index.ts', node: 'src/node.ts' };
+const ENTRIES: Record<string, string> = {
+  rlanimate: 'src/index.ts',
+  tools: 'src/tools.ts',
+  node: 'src/node.ts',
+};
 const WORKER_ENTRY: Record<string, string> = { worker: 'src/agent/inferenceWorker.ts' };
 
 export default defineConfig(({ mode }) => ({

@@ -3,7 +3,7 @@
  * first for the rest pose the characters stand in while the models load, and the files the pool
  * and the style fit's own models open are fetched once.
  */
-import type { ModelReader } from '../src/agent/sessions.ts';
+import type { ModelReader } from '../src/index.ts';
 
 /** `read`, fetching each file once (a failed fetch is tried again next time). */
 export function cachedReader(read: ModelReader): ModelReader {

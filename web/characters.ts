@@ -13,13 +13,15 @@ import {
   type WebGLRenderer,
 } from 'three';
 import { FBXLoader } from 'three/examples/jsm/loaders/FBXLoader.js';
-import type { GestureAgent } from '../src/agent/pool.ts';
-import type { Rig } from '../src/rig/rig.ts';
-import { glbProblem } from '../src/three/glbContainer.ts';
-import { GestureLayer } from '../src/three/gestureLayer.ts';
-import { MixamoBinding } from '../src/three/MixamoBinding.ts';
-import { createMannequin } from '../src/three/mannequin.ts';
-import { poseClip } from '../src/three/poseClip.ts';
+import {
+  GestureLayer,
+  MixamoBinding,
+  createMannequin,
+  glbProblem,
+  poseClip,
+  type GestureAgent,
+  type Rig,
+} from '../src/index.ts';
 import { parseGltf } from './gltfLoading.ts';
 import type { IdleMotion } from './idle.ts';
 

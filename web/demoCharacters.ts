@@ -3,8 +3,7 @@
  * what starts a character's gestures, and the idle they all play.
  */
 import { Group, type Object3D } from 'three';
-import type { GestureAgent } from '../src/agent/index.ts';
-import { canonicalRig as rig } from '../src/rig/index.ts';
+import { canonicalRig as rig, type GestureAgent } from '../src/index.ts';
 import { Character, mannequinModel } from './characters.ts';
 import type { DemoState } from './demoState.ts';
 import type { IdleMotion } from './idle.ts';

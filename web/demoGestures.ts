@@ -3,13 +3,20 @@
  * clip beside a ghost of it; and, as character 0's gesture ends, its results for the panel.
  */
 import { Vector3 } from 'three';
-import type { Clip } from '../src/data/clip.ts';
-import { positionsFromDescriptions } from '../src/data/clipPositions.ts';
-import { toHeadingFrame } from '../src/agent/turning.ts';
-import { proceduralDataset } from '../src/data/dataset.ts';
-import { SG_WINDOW, apexFrame, jitterMm } from '../src/metrics/index.ts';
-import type { Arm, Gesture } from '../src/rig/objective.ts';
-import { canonicalRig as rig } from '../src/rig/index.ts';
+import {
+  canonicalRig as rig,
+  toHeadingFrame,
+  type Arm,
+  type Clip,
+  type Gesture,
+} from '../src/index.ts';
+import {
+  SG_WINDOW,
+  apexFrame,
+  jitterMm,
+  positionsFromDescriptions,
+  proceduralDataset,
+} from '../src/tools.ts';
 import { gesturer } from './demoCharacters.ts';
 import { $, type DemoState, type GestureResult } from './demoState.ts';
 import { status } from './panel.ts';

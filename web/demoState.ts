@@ -3,9 +3,13 @@
  * finger probe and the replay; the characters and the traces of their gestures; the idle, the
  * agent once loaded, and the last gesture's results.
  */
-import { urlReader, type AgentPool, type ModelReader } from '../src/agent/index.ts';
-import type { Arm } from '../src/rig/objective.ts';
-import { canonicalRig as rig } from '../src/rig/index.ts';
+import {
+  canonicalRig as rig,
+  urlReader,
+  type AgentPool,
+  type Arm,
+  type ModelReader,
+} from '../src/index.ts';
 import { cachedReader } from './agentFiles.ts';
 import type { Character } from './characters.ts';
 import { FingerProbe, type FingerMeasure } from './fingerError.ts';

@@ -2,7 +2,7 @@
  * What the demo does with a file it is given: a Mixamo clip becomes a style (fitted, selected and
  * replayed), an idle clip becomes the characters' idle, a character file replaces character 0.
  */
-import { canonicalRig as rig } from '../src/rig/index.ts';
+import { canonicalRig as rig } from '../src/index.ts';
 import { parseCharacter } from './characters.ts';
 import { replaceCharacter, useIdle } from './demoCharacters.ts';
 import { startReplay } from './demoGestures.ts';

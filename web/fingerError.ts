@@ -7,8 +7,7 @@
  * "Metrics"); the frame measured is the rendered one nearest it.
  */
 import { Vector3 } from 'three';
-import type { Arm } from '../src/rig/objective.ts';
-import type { MixamoBinding } from '../src/three/MixamoBinding.ts';
+import type { Arm, MixamoBinding } from '../src/index.ts';
 
 interface FingerFrame {
   /** The agent's steps taken when the frame was drawn. */

@@ -5,12 +5,18 @@
  * and the style is added to the pool as 'imported: <file>'. Nothing is added unless every step
  * succeeds.
  */
-import type { AgentPool } from '../src/agent/pool.ts';
-import { fitStyle, type StyleFit } from '../src/agent/fitStyle.ts';
-import { loadModels, type AgentModels, type ModelReader } from '../src/agent/sessions.ts';
-import type { Clip } from '../src/data/clip.ts';
-import { importFile, type ImportedClip } from '../src/import/importFile.ts';
-import type { Rig } from '../src/rig/rig.ts';
+import {
+  fitStyle,
+  importFile,
+  loadModels,
+  type AgentModels,
+  type AgentPool,
+  type Clip,
+  type ImportedClip,
+  type ModelReader,
+  type Rig,
+  type StyleFit,
+} from '../src/index.ts';
 
 export interface ImportedStyle {
   name: string;

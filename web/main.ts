@@ -5,11 +5,13 @@
  * beside a ghost of its reference; load a Mixamo character; watch the metrics, the finger error
  * measured on the character's own bones. Exposes `window.rlanimateDemo` for automation.
  */
-import { AgentPool } from '../src/agent/index.ts';
-import { restPoseOf } from '../src/agent/startPose.ts';
-import type { Arm } from '../src/rig/objective.ts';
-import { canonicalRig as rig } from '../src/rig/index.ts';
-import { readManifest } from '../src/agent/sessions.ts';
+import {
+  AgentPool,
+  canonicalRig as rig,
+  readManifest,
+  restPoseOf,
+  type Arm,
+} from '../src/index.ts';
 import { fetchCharacter } from './characters.ts';
 import { enableGestures, wireUi } from './controls.ts';
 import { addCharacter, replaceCharacter, useIdle } from './demoCharacters.ts';

@@ -3,8 +3,7 @@
  * characters over their idle, draws the stage; and after each agent step records the traces the
  * metrics read, the hand's speed, and the replay's progress.
  */
-import type { GestureAgent } from '../src/agent/index.ts';
-import { canonicalRig as rig } from '../src/rig/index.ts';
+import { canonicalRig as rig, type GestureAgent } from '../src/index.ts';
 import type { DemoState } from './demoState.ts';
 
 export class RenderLoop {

@@ -4,12 +4,14 @@
  * the portrayal's score and smoothness against the clip so far.
  */
 import { Group, type Scene } from 'three';
-import { clipPoses, type Clip } from '../src/data/clip.ts';
-import { positionsFromDescriptions } from '../src/data/clipPositions.ts';
-import { SG_WINDOW, score, smoothness } from '../src/metrics/index.ts';
-import { describeLocalPose } from '../src/rig/description.ts';
-import type { Gesture } from '../src/rig/objective.ts';
-import type { Rig } from '../src/rig/rig.ts';
+import { clipPoses, type Clip, type Gesture, type Rig } from '../src/index.ts';
+import {
+  SG_WINDOW,
+  describeLocalPose,
+  positionsFromDescriptions,
+  score,
+  smoothness,
+} from '../src/tools.ts';
 import { Ghost } from './characters.ts';
 import type { MetricsPanel } from './panel.ts';
 

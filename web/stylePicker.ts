@@ -3,7 +3,7 @@
  * Mixamo animation they were learnt from, with the file's hash) shown readably, the manifest's
  * default selected, and styles fitted to imported clips added as they come.
  */
-import type { GestureType } from '../src/agent/styles.ts';
+import type { GestureType } from '../src/index.ts';
 
 /** 'angry-point-1-ba5e58bc' -> 'Angry point 1 (ba5e58bc)'; an imported style's name as it is. */
 export function readableStyle(name: string): string {

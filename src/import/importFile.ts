@@ -13,8 +13,7 @@ import type { Rig } from '../rig/rig.ts';
 import { ImportError } from './fbxCheck.ts';
 import { motionFlags, type ClipFlag } from './flags.ts';
 import { activeRange, labelMotion, type MotionLabel } from './label.ts';
-import { loadAnimatedFile, silenceLoaderWarnings } from './loadFile.ts';
-import { mainAnimation, matchSkeleton, sampleAnimation } from './retarget.ts';
+import { sampleFile } from './sampleFile.ts';
 import { WAVE_EXAGGERATION_SCALE, waveExaggeration } from './waveScale.ts';
 
 export const IMPORTER_VERSION = 'rlanimate-import-2';
@@ -68,16 +67,8 @@ export async function importFile(
   type?: GestureType,
   animation?: string,
 ): Promise<ImportedClip> {
-  const file = await loadAnimatedFile(bytes);
-  const match = matchSkeleton(rig, file.root);
-  const take = mainAnimation(file.animations, match, animation);
-  const quiet = silenceLoaderWarnings(); // the mixer warns about tracks on unmatched nodes
-  let frames: Float64Array[];
-  try {
-    frames = sampleAnimation(rig, file.root, match, take);
-  } finally {
-    quiet.restore();
-  }
+  const sampled = await sampleFile(rig, bytes, animation);
+  let frames = sampled.frames;
   for (const pose of frames) foldHips(rig, pose, pose);
   const name = (path.split(/[\\/]/).pop() ?? path).replace(/\.[^.]*$/, '');
   const style = styleFromPath(path);
@@ -96,7 +87,6 @@ export async function importFile(
       { type: 'wave', arm: 'left', exaggeration: 0.5, frames: 0 },
       provenance,
     );
-  const sampled = frames.length;
   const range = activeRange(clipPositions(rig, unlabelled(frames)));
   if (!range) throw new ImportError('the animation does not move (both hands stay within 1.5 cm)');
   frames = frames.slice(range[0], range[1] + 1);
@@ -132,11 +122,11 @@ export async function importFile(
     typeSource,
     flags: motionFlags(x, tips, rig.fps, chosen, typeSource, motion),
     info: {
-      scheme: match.scheme,
-      prefix: match.prefix,
-      animation: take.name,
-      sourceFrames: sampled,
-      kind: file.kind,
+      scheme: sampled.match.scheme,
+      prefix: sampled.match.prefix,
+      animation: sampled.animation,
+      sourceFrames: sampled.frames.length,
+      kind: sampled.kind,
     },
   };
 }

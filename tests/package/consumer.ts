@@ -1,5 +1,6 @@
 // Type-checked by tests/ts/package.test.ts against the built package (dist/lib), as an app would.
 import { AgentPool, MixamoBinding, canonicalRig, defaultModels, type GestureEnd } from 'rlanimate';
+import { fingerErrorDeg, type PositionSequence, type TipSequence } from 'rlanimate/tools';
 import { Scene } from 'three';
 
 export async function embed(scene: Scene): Promise<(dt: number) => Promise<void>> {
@@ -12,4 +13,9 @@ export async function embed(scene: Scene): Promise<(dt: number) => Promise<void>
     await pool.update(dt);
     binding.update(agent.displayPose);
   };
+}
+
+/** A portrayal's pointing error, with the metrics of rlanimate/tools. */
+export function pointingError(x: PositionSequence, tips: TipSequence, target: number[]): number {
+  return fingerErrorDeg(x, tips, target, 'right');
 }

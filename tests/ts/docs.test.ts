@@ -1,8 +1,9 @@
 /**
  * docs/embedding.md against the package's types, read by the TypeScript compiler: the page names
- * every export of src/index.ts ('rlanimate') and src/node.ts ('rlanimate/node'), every call it
- * shows (`name(` or `x.name(`) is of an export or a member of one, and its complete example
- * type-checks against the sources as an embedder's file importing 'rlanimate'.
+ * every export of src/index.ts ('rlanimate'), src/tools.ts ('rlanimate/tools') and src/node.ts
+ * ('rlanimate/node'), its reference lists each under its entry, every call it shows (`name(` or
+ * `x.name(`) is of an export or a member of one, and its complete example type-checks against
+ * the sources as an embedder's file importing 'rlanimate'.
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -11,7 +12,11 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { repoRoot } from '../support/helpers.ts';
 
 const DOC = 'docs/embedding.md';
-const ENTRIES = { rlanimate: 'src/index.ts', 'rlanimate/node': 'src/node.ts' };
+const ENTRIES = {
+  rlanimate: 'src/index.ts',
+  'rlanimate/tools': 'src/tools.ts',
+  'rlanimate/node': 'src/node.ts',
+};
 /** Where the example is compiled from, as if it were a file of the repository (never written). */
 const EXAMPLE_PATH = join(repoRoot, 'tests/ts/embedding-example.ts');
 
@@ -32,9 +37,30 @@ function codeOf(markdown: string): { example: string | null; other: string[] } {
   return { example, other };
 }
 
-/** Identifiers called in `code`: `name(`, `new Name(` and `x.name(`. */
+/** Whether `code` names `name` as a whole identifier. */
+function names(code: string, name: string): boolean {
+  return new RegExp(`(^|[^\\w$])${name.replace(/\$/g, '\\$')}($|[^\\w$])`).test(code);
+}
+
+/** The reference's section for each entry: its text from "### `entry`" to the next heading. */
+function referenceSections(markdown: string): Map<string, string> {
+  const reference = markdown.slice(markdown.indexOf('\n## Reference'));
+  const sections = new Map<string, string>();
+  for (const m of reference.matchAll(/^### `([^`]+)`[^\n]*\n([\s\S]*?)(?=^#{2,3} |(?![\s\S]))/gm))
+    sections.set(m[1], m[2]);
+  return sections;
+}
+
+/**
+ * Identifiers called in `code`: `name(`, `new Name(` and `x.name(`, less the calls of the
+ * platform's own globals (`performance.now()`), which are not the package's.
+ */
 function calledNames(code: string): string[] {
-  return [...code.matchAll(/([A-Za-z_$][\w$]*)\s*\(/g)].map((m) => m[1]);
+  return [
+    ...code.matchAll(
+      /(?<![\w$]|\b(?:performance|Math|JSON|console|document)\.)([A-Za-z_$][\w$]*)\s*\(/g,
+    ),
+  ].map((m) => m[1]);
 }
 
 interface Api {
@@ -122,15 +148,22 @@ describe(DOC, () => {
     expect(api.exampleProblems).toEqual([]);
   });
 
-  it('names every export of rlanimate and rlanimate/node', () => {
+  it('names every export of rlanimate, rlanimate/tools and rlanimate/node', () => {
     expect(api.exports.size).toBeGreaterThan(20);
     const code = other.join('\n');
     const unnamed = [...api.exports]
-      .filter(
-        ([name]) => !new RegExp(`(^|[^\\w$])${name.replace(/\$/g, '\\$')}($|[^\\w$])`).test(code),
-      )
+      .filter(([name]) => !names(code, name))
       .map(([name, entry]) => `${name} (${entry})`);
     expect(unnamed).toEqual([]);
+  });
+
+  it("lists each export in the reference under its own entry's heading", () => {
+    const sections = referenceSections(text);
+    expect([...sections.keys()]).toEqual(Object.keys(ENTRIES));
+    const misplaced = [...api.exports]
+      .filter(([name, entry]) => !names(sections.get(entry) ?? '', name))
+      .map(([name, entry]) => `${name} (${entry})`);
+    expect(misplaced).toEqual([]);
   });
 
   it('shows only calls of exports and of their members', () => {

@@ -89,7 +89,12 @@ describe('the packed package, installed into an empty Vite project', () => {
     console.log(
       `npm pack: ${(packed.size / 1e6).toFixed(2)} MB packed, ${(packed.unpackedSize / 1e6).toFixed(2)} MB unpacked, ${packed.entryCount} files`,
     );
-    for (const f of ['dist/lib/rlanimate.js', 'dist/lib/node.js', 'bin/rlanimate.mjs'])
+    for (const f of [
+      'dist/lib/rlanimate.js',
+      'dist/lib/tools.js',
+      'dist/lib/node.js',
+      'bin/rlanimate.mjs',
+    ])
       expect(files).toContain(f);
     expect(files.filter((f) => f.startsWith('public/'))).toEqual([
       'public/models/agent.json',
@@ -226,6 +231,17 @@ describe('the packed package, installed into an empty Vite project', () => {
     expect(got.closestDeg).toBeLessThan(30);
   }, 60_000);
 
+  it('resolves each entry of its exports map in Node: rlanimate, rlanimate/tools, rlanimate/node', () => {
+    const r = run('node', [
+      '--input-type=module',
+      '-e',
+      `const [root, tools, node] = await Promise.all(['rlanimate', 'rlanimate/tools', 'rlanimate/node'].map((m) => import(m)));
+      console.log(JSON.stringify([typeof root.importFile, typeof tools.importBatch, typeof tools.score, typeof node.directoryReader, 'score' in root]));`,
+    ]);
+    expectOk(r);
+    expect(JSON.parse(r.stdout)).toEqual(['function', 'function', 'function', 'function', false]);
+  }, 60_000);
+
   it("runs generate and bench outside the repository, on the package's default agent", () => {
     const g = cli(
       'generate',
@@ -247,15 +263,28 @@ describe('the packed package, installed into an empty Vite project', () => {
   }, 120_000);
 });
 
+/** A built entry and the chunks it imports (the entries share theirs), as one text. */
+function withChunks(file: string, seen = new Set<string>()): string {
+  if (seen.has(file)) return '';
+  seen.add(file);
+  const code = readFileSync(join(lib, file), 'utf8');
+  const chunks = [...code.matchAll(/from "\.\/([^"]+\.js)"/g)].map((m) => m[1]);
+  return [code, ...chunks.map((c) => withChunks(c, seen))].join('\n');
+}
+
 describe('the built modules (dist/lib)', () => {
-  it('leave three and onnxruntime-web (its wasm-only build) to the application, and Node modules out of the browser entry', () => {
-    const code = readFileSync(join(lib, 'rlanimate.js'), 'utf8');
+  it('leave three and onnxruntime-web (its wasm-only build) to the application, and Node modules out of the browser entries', () => {
+    const code = withChunks('rlanimate.js');
     expect(code).toMatch(/from "three"/);
     expect(code).toMatch(/from "onnxruntime-web\/wasm"/);
     expect(code).not.toMatch(/from "onnxruntime-web"/);
     expect(code).not.toMatch(/["']node:/);
     expect(code).not.toMatch(/class Matrix4|InferenceSession\s*=/); // not bundled
     expect(code).not.toMatch(/@vite-ignore/); // the application's bundler copies the default agent
+    const tools = withChunks('tools.js');
+    expect(tools).toMatch(/from "three\/examples\/jsm\/loaders\/FBXLoader\.js"/); // the importer's
+    expect(tools).not.toMatch(/["']node:/);
+    expect(tools).not.toMatch(/class Matrix4|InferenceSession\s*=/);
   });
   it('type-check an embedding against the declarations', () => {
     const r = spawnSync('npx', ['tsc', '-p', 'tests/package/tsconfig.json'], {

@@ -4,10 +4,14 @@
  * what a frame costs the page's thread for a crowd of mannequins. Exposes
  * `window.rlanimateBench` for tests/browser/worker.test.ts and `rlanimate bench --browser`.
  */
-import { AgentPool, urlReader, type ModelReader } from '../../src/agent/index.ts';
-import { canonicalRig as rig } from '../../src/rig/index.ts';
-import { MixamoBinding } from '../../src/three/MixamoBinding.ts';
-import { createMannequin } from '../../src/three/mannequin.ts';
+import {
+  AgentPool,
+  MixamoBinding,
+  canonicalRig as rig,
+  createMannequin,
+  urlReader,
+  type ModelReader,
+} from '../../src/index.ts';
 
 const models = new URLSearchParams(location.search).get('models') ?? '../models/';
 const read = urlReader(models);
