@@ -1,13 +1,14 @@
 /**
- * The demo's controls: a click on the stage points at what it hits (a drag orbits the camera),
- * the wave, replay and add-character buttons, the sliders' readouts, and the file inputs and
- * drop zones for a clip's style, an idle or a character.
+ * The demo's controls: a click on the stage points at what it hits (a drag orbits the camera, or
+ * moves the marker: markerDrag.ts), the wave, replay and add-character buttons, the sliders'
+ * readouts, and the file inputs and drop zones for a clip's style, an idle or a character.
  */
 import { Raycaster, Vector2 } from 'three';
 import { addCharacter } from './demoCharacters.ts';
 import { duration, exaggeration, pointAt, startReplay, wave } from './demoGestures.ts';
 import { $, MAX_CHARACTERS, type DemoState } from './demoState.ts';
 import { importClipStyle, loadCharacterFile, loadIdleFile } from './fileLoading.ts';
+import { wireMarkerDrag } from './markerDrag.ts';
 import { status } from './panel.ts';
 
 export function wireUi(demo: DemoState): void {
@@ -16,6 +17,7 @@ export function wireUi(demo: DemoState): void {
   const ndc = new Vector2();
   let down: [number, number] | null = null;
   const canvas = stage.renderer.domElement;
+  wireMarkerDrag(demo); // first: a press on the marker drags it, not the camera
   canvas.addEventListener('pointerdown', (e) => (down = [e.clientX, e.clientY]));
   canvas.addEventListener('pointerup', (e) => {
     // A drag orbits the camera; only a click places a target.

@@ -48,11 +48,14 @@ export function pointAt(demo: DemoState, x: number, y: number, z: number): strin
   marker.visible = true;
   const choice = ($('arm') as HTMLSelectElement).value;
   const style = demo.pickers.point.value;
+  // Held until "Hold" is unticked, following the marker wherever it is dragged.
+  const hold = ($('hold') as HTMLInputElement).checked;
   const messages: string[] = [];
   for (const c of demo.characters) {
     try {
       const g = gesturer(demo, c).point({
-        target: c.toAgentFrame(world),
+        target: hold ? () => c.toAgentFrame(marker.position) : c.toAgentFrame(world),
+        hold: hold ? 'until-release' : undefined,
         arm: choice === 'auto' ? undefined : (choice as Arm),
         turn: true, // a click behind the character, or far to its side, is turned to first
         frames: framesFor(demo, 'point'),
@@ -70,7 +73,8 @@ export function pointAt(demo: DemoState, x: number, y: number, z: number): strin
   if (messages.length) status(messages[0], true);
   else
     status(
-      `Pointing at (${x.toFixed(2)}, ${y.toFixed(2)}, ${z.toFixed(2)}) in the style ${readableStyle(style ?? 'default')}.`,
+      `Pointing at (${x.toFixed(2)}, ${y.toFixed(2)}, ${z.toFixed(2)}) in the style ${readableStyle(style ?? 'default')}` +
+        (hold ? ', holding: drag the marker, untick Hold to let go.' : '.'),
     );
   return messages[0] ?? null;
 }

@@ -84,6 +84,7 @@ export function createStage(canvas: HTMLCanvasElement): Stage {
     new SphereGeometry(0.05, 16, 12),
     new MeshBasicMaterial({ color: 0x5ad17a }),
   );
+  marker.name = 'marker';
   marker.visible = false;
   scene.add(marker);
 
