@@ -319,3 +319,33 @@ describe('following a moving target (shipped agent, aim correction)', () => {
     expect(agent.busy).toBe(false);
   });
 });
+
+describe('holding and following with the models in a worker thread (shipped agent)', () => {
+  it('gives the in-thread poses and end events step for step', async () => {
+    const trace = async (pool: AgentPool) => {
+      const agent = pool.agents[0];
+      const ends: GestureEnd[] = [];
+      agent.onEnd((e) => ends.push(e));
+      let reads = 0;
+      agent.point({ target: () => [0.6 - reads++ / rig.fps, 0.45, 1.8], arm: 'right', hold: 1 });
+      const poses: number[][] = [];
+      while (agent.busy) {
+        await pool.step();
+        poses.push([...agent.pose, ...agent.description]);
+      }
+      pool.dispose();
+      return { poses, ends };
+    };
+    const here = await trace(await AgentPool.load(models, rig, { aimCorrection: true }));
+    const there = await trace(
+      await AgentPool.load(models, rig, { aimCorrection: true, worker: true }),
+    );
+    expect(there.ends).toEqual(here.ends);
+    expect(there.ends[0]).toMatchObject({ heldFrames: rig.fps, error: null });
+    expect(there.poses).toHaveLength(here.poses.length);
+    const worst = Math.max(
+      ...here.poses.map((p, k) => Math.max(...p.map((v, c) => Math.abs(v - there.poses[k][c])))),
+    );
+    expect(worst).toBeLessThan(1e-9);
+  });
+});
