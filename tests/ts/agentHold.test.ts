@@ -134,6 +134,24 @@ describe('holding a point (shipped agent)', () => {
     expect(agent.busy).toBe(false);
   });
 
+  it('is interrupted by a new gesture as any gesture is, and a queued one waits for its release', async () => {
+    ends.length = 0;
+    agent.point({ target, hold: 'until-release' });
+    for (let k = 0; k < 60; k++) await pool.step();
+    const holdAt = agent.active!.holdAt;
+    agent.wave({ arm: 'left', exaggeration: 0.5 }, true);
+    for (let k = 0; k < 30; k++) await pool.step();
+    expect(agent.active!.gesture.type).toBe('point'); // the wave waits
+    agent.point({ target: [0.6, 0.4, 1.8] });
+    expect(ends).toEqual([
+      expect.objectContaining({ interrupted: true, heldFrames: 90 - holdAt, frames: 90 }),
+    ]);
+    // The new point runs whole, then the queued wave.
+    expect(await record(pool, agent)).toHaveLength(pool.defaultFrames.point);
+    expect(ends.map((e) => e.gesture.type)).toEqual(['point', 'point', 'wave']);
+    expect(ends[1]).toMatchObject({ interrupted: false, heldFrames: 0 });
+  });
+
   it.each([-1, -0.01, NaN, Infinity, MAX_HOLD_S + 0.5, '2', 'forever', null])(
     'refuses a hold of %s, naming hold',
     (hold) => {
