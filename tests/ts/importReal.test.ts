@@ -127,13 +127,14 @@ describeNeeding(clipsMissing, 'real Mixamo clips (../shared/mixamo)', () => {
     expect(copy.label.exaggeration).toBeGreaterThan(alone.clip.label.exaggeration);
   }, 180_000);
 
-  it('flags the files that start mid-gesture, hold several gestures or run too long', async () => {
+  it('flags the files that start mid-gesture, hold several gestures, run too long or are no gesture', async () => {
     const batch = await corpus();
-    expect(flaggedAs(batch, 'mid-gesture')).toEqual([
+    expect(flaggedAs(batch, 'mid-gesture')).toEqual(['waving-393c693c.fbx']);
+    // Idles and poses filed as waves: no hand travels half an arm's length.
+    expect(flaggedAs(batch, 'not-a-gesture')).toEqual([
       'wave-dd2e0d62.fbx',
       'waving-17d400d8.fbx',
       'waving-256a66b0.fbx',
-      'waving-393c693c.fbx',
       'waving-47e07ed0.fbx',
       'waving-6d7fd8a8.fbx',
       'waving-9e6543f7.fbx',
@@ -150,7 +151,8 @@ describeNeeding(clipsMissing, 'real Mixamo clips (../shared/mixamo)', () => {
       'waving-393c693c.fbx',
       'waving-bye-7b61e34e.fbx',
     ]);
-    expect(flaggedAs(batch, 'type-mismatch')).toEqual(['wave-dd2e0d62.fbx']);
+    // Not a gesture at all, rather than a gesture of the other type.
+    expect(flaggedAs(batch, 'type-mismatch')).toEqual([]);
     expect(byName(batch, 'angry-point-aede3a62.fbx').flags[0].reason).toMatch(
       /2 gestures: the right hand leaves its starting pose/,
     );
