@@ -23,6 +23,8 @@ export interface FingerMeasure {
   frameStep: number;
   base: [number, number, number];
   tip: [number, number, number];
+  /** The target in the world, as measured against (a gesture's own target is in its agent's frame). */
+  target: [number, number, number];
 }
 
 /** The frames kept: a gesture of up to 100 s at 30 frames a second. */
@@ -76,6 +78,7 @@ export class FingerProbe {
       frameStep: best.step,
       base: best.base.toArray(),
       tip: best.tip.toArray(),
+      target: this.target.toArray(),
     };
   }
 }

@@ -47,8 +47,11 @@ export class StylePicker {
   private add(name: string, clips?: number, label?: string): void {
     const option = document.createElement('option');
     option.value = name;
-    // The label says what the style looks like; the Mixamo animation stays beside it.
-    option.textContent = label && label !== name ? label : readableStyle(name);
+    // The label says what the style looks like; the Mixamo animation's hash stays beside it,
+    // which tells apart styles that read alike.
+    const hash = /-([0-9a-f]{8})$/.exec(name)?.[1];
+    option.textContent =
+      label && label !== name ? (hash ? `${label} (${hash})` : label) : readableStyle(name);
     option.title = clips === undefined ? name : `${name}: ${clips} training clips`;
     this.select.append(option);
   }

@@ -92,9 +92,14 @@ describeNeeding(demoMissing, 'demo in Chromium', () => {
       const options = await page.$$eval(`#${type}-style option`, (os) =>
         os.map((o) => ({ value: (o as HTMLOptionElement).value, text: o.textContent ?? '' })),
       );
-      const want = manifest.styles.filter((s: any) => s.type === type).map((s: any) => s.name);
+      // A style that moves like another (shownAs) is not offered.
+      const want = manifest.styles
+        .filter((s: any) => s.type === type && !s.shownAs)
+        .map((s: any) => s.name);
       expect(options.map((o) => o.value)).toEqual(want);
-      for (const o of options) expect(o.text).toMatch(/^[A-Z][a-z0-9 ]+ \([0-9a-f]{8}\)$/);
+      expect(want.length).toBeGreaterThan(1);
+      for (const o of options) expect(o.text).toMatch(/^[A-Z][a-z0-9 :,]+ \([0-9a-f]{8}\)$/);
+      expect(new Set(options.map((o) => o.text)).size).toBe(options.length);
       expect(await page.$eval(`#${type}-style`, (s) => (s as HTMLSelectElement).value)).toBe(
         manifest.defaultStyles[type],
       );
@@ -103,7 +108,7 @@ describeNeeding(demoMissing, 'demo in Chromium', () => {
 
   it('a click points in the chosen style; the next gesture clears the finger error', async () => {
     const style = manifest.styles.find(
-      (s: any) => s.type === 'point' && s.name !== manifest.defaultStyles.point,
+      (s: any) => s.type === 'point' && s.name !== manifest.defaultStyles.point && !s.shownAs,
     );
     await page.selectOption('#point-style', style.name);
     await waitIdle();
@@ -118,7 +123,8 @@ describeNeeding(demoMissing, 'demo in Chromium', () => {
     for (const c of gesture)
       for (let k = 0; k < 8; k++) expect(c.style![k]).toBeCloseTo(style.vector[k], 5);
     expect(result.type).toBe('point');
-    // The target is the clicked point on the lamp's surface.
+    // The target is the clicked point on the lamp's surface (its mesh's facets lie up to 2 mm
+    // inside the sphere), in the world (the gesture's own is in its agent's frame).
     const lamp = await page.evaluate(() => {
       const o = (window as any).rlanimateDemo.scene.getObjectByName('lamp');
       return {
@@ -126,7 +132,7 @@ describeNeeding(demoMissing, 'demo in Chromium', () => {
         radius: o.geometry.parameters.radius as number,
       };
     });
-    expect(distance(result.target, lamp.centre)).toBeCloseTo(lamp.radius, 3);
+    expect(distance(result.finger.target, lamp.centre)).toBeCloseTo(lamp.radius, 2);
     // The error is measured on the finger as drawn: the probe's bones at the step measured (the
     // last frame of it), and the angle at its base between the tip and the target.
     const side = result.arm === 'left' ? 'Left' : 'Right';
@@ -139,7 +145,7 @@ describeNeeding(demoMissing, 'demo in Chromium', () => {
       expect(result.finger.tip[k]).toBeCloseTo(tip[k], 6);
     }
     expect(result.fingerErrorDeg).toBeCloseTo(
-      angleDeg(sub(tip, base), sub(result.target, base)),
+      angleDeg(sub(tip, base), sub(result.finger.target, base)),
       4,
     );
     console.log(
