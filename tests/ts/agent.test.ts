@@ -252,13 +252,14 @@ describe('styles and cues', () => {
 
   it('lists the styles, takes added ones by name, and refuses a duplicate or a bad vector', async () => {
     const pool = await load();
+    // A style without a label is labelled by its name.
     expect(pool.styles).toEqual([
-      { name: 'tiny-point-a', type: 'point' },
-      { name: 'tiny-point-b', type: 'point' },
-      { name: 'tiny-wave', type: 'wave' },
+      { name: 'tiny-point-a', type: 'point', label: 'tiny-point-a' },
+      { name: 'tiny-point-b', type: 'point', label: 'tiny-point-b' },
+      { name: 'tiny-wave', type: 'wave', label: 'tiny-wave' },
     ]);
-    pool.addStyle({ name: 'fitted', type: 'wave', vector: [0.5, -0.25] });
-    expect(pool.styles.at(-1)).toEqual({ name: 'fitted', type: 'wave' });
+    pool.addStyle({ name: 'fitted', type: 'wave', vector: [0.5, -0.25], label: 'Fitted wave' });
+    expect(pool.styles.at(-1)).toEqual({ name: 'fitted', type: 'wave', label: 'Fitted wave' });
     pool.agents[0].wave({ arm: 'right', exaggeration: 0.5, style: 'fitted' });
     await pool.step();
     expect(Array.from(pool.conditionLayout.style(pool.agents[0].condition))).toEqual([0.5, -0.25]);
