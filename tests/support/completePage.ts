@@ -43,6 +43,8 @@ export const CLICK_PLANE_Z = 1.5;
 
 /** One frame drawn while a point is measured: each arm's finger error and fingertip. */
 export interface FingerSample {
+  /** performance.now() of the frame, ms. */
+  t: number;
   error: { left: number; right: number };
   tip: { left: number[]; right: number[] };
 }
@@ -80,7 +82,11 @@ function installProbe(): void {
       probe.bones = found;
     }
     const b = probe.bones;
-    const sample: FingerSample = { error: { left: 0, right: 0 }, tip: { left: [], right: [] } };
+    const sample: FingerSample = {
+      t: performance.now(),
+      error: { left: 0, right: 0 },
+      tip: { left: [], right: [] },
+    };
     for (const arm of ['left', 'right'] as const) {
       const base = at(b[`${arm}1`]);
       const tip = at(b[`${arm}4`]);
@@ -112,6 +118,9 @@ function installProbe(): void {
 
 /** Opens `url` in `page` with the probe installed, and waits for the page to draw frames. */
 export async function openGuidePage(page: Page, url: string, frames = 5): Promise<void> {
+  // A transform that keeps function names (esbuild's keepNames, as tsx runs it) calls __name
+  // inside the probe's source, which the page does not have.
+  await page.addInitScript('globalThis.__name ??= (f) => f');
   await page.addInitScript(installProbe);
   await page.goto(url);
   await page.waitForFunction((n) => (globalThis as any).pageProbe.frames >= n, frames, {
@@ -122,22 +131,28 @@ export async function openGuidePage(page: Page, url: string, frames = 5): Promis
 /** Frames drawn after a click before its point is measured (at least `seconds` of them too). */
 const MIN_FRAMES = 40;
 
-/** A point's measure: the arm that moved, and its finger error at the hold and at its closest. */
+/**
+ * A point's measure: the arm that moved, its finger's worst error over the frames of the hold
+ * (NaN where no frame held), and its error at its closest.
+ */
 export interface PointMeasure {
   arm: 'left' | 'right';
   holdDeg: number;
+  holdFrames: number;
   closestDeg: number;
   /** Frames drawn while it was measured, over `seconds`. */
   frames: number;
   seconds: number;
+  /** Each frame's fingertip distance from where it was, and the finger's error: for a report. */
+  series: string[];
 }
 
 /**
  * Clicks the canvas where `world` (a point on the page's click plane) is drawn, then measures the
  * point the page makes for `seconds` and at least `minFrames` frames. The target is where the
  * guide says a click lands: the camera's ray through the clicked pixel, on the plane
- * z = CLICK_PLANE_Z. The pointing arm is the one whose fingertip travelled furthest; the hold,
- * the frame it is furthest from where it was.
+ * z = CLICK_PLANE_Z. The pointing arm is the one whose fingertip travelled furthest; the hold
+ * is as holdFrames finds it.
  */
 export async function clickAndMeasure(
   page: Page,
@@ -190,13 +205,54 @@ export async function clickAndMeasure(
     Math.hypot(...s.tip[arm].map((v, k) => v - samples[0].tip[arm][k]));
   const reach = (arm: 'left' | 'right') => Math.max(...samples.map((s) => away(arm, s)));
   const arm = reach('left') > reach('right') ? 'left' : 'right';
-  let hold = samples[0];
-  for (const s of samples) if (away(arm, s) > away(arm, hold)) hold = s;
+  const hold = holdFrames(samples, arm, away);
   return {
     arm,
-    holdDeg: hold.error[arm],
+    holdDeg: hold.length ? Math.max(...hold.map((s) => s.error[arm])) : Number.NaN,
+    holdFrames: hold.length,
     closestDeg: Math.min(...samples.map((s) => s.error[arm])),
     frames: samples.length,
     seconds: (Date.now() - clicked) / 1000,
+    series: samples.map(
+      (s) =>
+        `${hold.includes(s) ? 'hold ' : ''}${away(arm, s).toFixed(3)} m ${s.error[arm].toFixed(1)} deg`,
+    ),
   };
+}
+
+/** Slower than this, a raised fingertip holds. */
+const HOLD_SPEED_M_S = 0.15;
+
+/**
+ * The hold: the longest run of frames with the fingertip raised (at least 60% of its furthest
+ * from where it was) and slower than HOLD_SPEED_M_S to the frames either side. The arm's
+ * furthest point can be on the way back down, so the furthest frame alone is not the hold.
+ */
+function holdFrames(
+  samples: FingerSample[],
+  arm: 'left' | 'right',
+  away: (arm: 'left' | 'right', s: FingerSample) => number,
+): FingerSample[] {
+  const furthest = Math.max(...samples.map((s) => away(arm, s)));
+  const speed = (a: FingerSample, b: FingerSample) =>
+    Math.hypot(...a.tip[arm].map((v, k) => v - b.tip[arm][k])) / ((b.t - a.t) / 1000);
+  const holding = samples.map(
+    (s, k) =>
+      k > 0 &&
+      k < samples.length - 1 &&
+      away(arm, s) >= 0.6 * furthest &&
+      speed(samples[k - 1], s) < HOLD_SPEED_M_S &&
+      speed(s, samples[k + 1]) < HOLD_SPEED_M_S,
+  );
+  let best: FingerSample[] = [];
+  for (let k = 0; k < samples.length;) {
+    if (!holding[k]) {
+      k++;
+      continue;
+    }
+    const start = k;
+    while (k < samples.length && holding[k]) k++;
+    if (k - start > best.length) best = samples.slice(start, k);
+  }
+  return best;
 }

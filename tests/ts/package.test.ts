@@ -198,9 +198,12 @@ describe('the packed package, installed into an empty Vite project', () => {
             for (const world of GUIDE_CLICKS) {
               const m = await clickAndMeasure(page, world, 3.5);
               console.log(
-                `guide's page, X Bot, click at (${world.join(', ')}): ${m.arm} finger ${m.holdDeg.toFixed(2)} deg off at the hold, ${m.closestDeg.toFixed(2)} at its closest (${m.frames} frames in ${m.seconds.toFixed(1)} s)`,
+                `guide's page, X Bot, click at (${world.join(', ')}): ${m.arm} finger ${m.holdDeg.toFixed(2)} deg off at worst over the hold (${m.holdFrames} frames), ${m.closestDeg.toFixed(2)} at its closest (${m.frames} frames in ${m.seconds.toFixed(1)} s)`,
               );
-              expect(m.holdDeg, `click at ${world.join(', ')}`).toBeLessThan(1);
+              expect(
+                m.holdDeg,
+                `click at ${world.join(', ')}: ${m.series.join(', ')}`,
+              ).toBeLessThan(1);
             }
           await context.close();
           console.log(
