@@ -87,9 +87,10 @@ describeNeeding(browserMissing(), 'the embedding page', () => {
     const spot: P3 = [0.3, 0, -1.5];
     const shown = await clickAt(spot);
     expect(shown.marker).not.toBeNull();
-    // Once the turn is done (the point's own steps begun), the character faces the spot.
+    // Once the turn is done and the point three steps in (so that the heading drawn has caught up
+    // with the agent's however slowly frames come), the character faces the spot.
     await page.waitForFunction(
-      () => !((window as any).rlanimateEmbed.agent.active?.t === 0),
+      () => ((window as any).rlanimateEmbed.agent.active?.t ?? 3) >= 3,
       null,
       {
         timeout: 10_000,
