@@ -2,8 +2,8 @@
  * docs/embedding.md against the package's types, read by the TypeScript compiler: the page names
  * every export of src/index.ts ('rlanimate'), src/tools.ts ('rlanimate/tools') and src/node.ts
  * ('rlanimate/node'), its reference lists each under its entry, every call it shows (`name(` or
- * `x.name(`) is of an export or a member of one, and its complete example type-checks against
- * the sources as an embedder's file importing 'rlanimate'.
+ * `x.name(`) is of an export or a member of one, and its complete example, and the README's
+ * embedding snippet, type-check against the sources as an embedder's files importing 'rlanimate'.
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -17,8 +17,19 @@ const ENTRIES = {
   'rlanimate/tools': 'src/tools.ts',
   'rlanimate/node': 'src/node.ts',
 };
-/** Where the example is compiled from, as if it were a file of the repository (never written). */
+/** Where the examples are compiled from, as if they were files of the repository (never written). */
 const EXAMPLE_PATH = join(repoRoot, 'tests/ts/embedding-example.ts');
+const README_PATH = join(repoRoot, 'tests/ts/readme-example.ts');
+/** What the README's snippet takes as the page's own: its character, renderer, scene and camera. */
+const README_PAGE = `import type { Camera, Object3D, Scene, WebGLRenderer } from 'three';
+declare const character: Object3D, renderer: WebGLRenderer, scene: Scene, camera: Camera;
+`;
+
+/** The README's embedding snippet: the ```ts block of its "## Embedding" section. */
+function readmeSnippet(markdown: string): string | null {
+  const section = markdown.slice(markdown.indexOf('\n## Embedding\n'));
+  return /^```ts\n([\s\S]*?)^```/m.exec(section)?.[1] ?? null;
+}
 
 /**
  * The page's code: its fenced blocks (the one tagged `ts example` apart, and those tagged
@@ -69,8 +80,11 @@ interface Api {
   exampleProblems: string[];
 }
 
-/** The exports of both entries, the members of every exported class, interface and namespace. */
-function readApi(example: string): Api {
+/**
+ * The exports of the entries, the members of every exported class, interface and namespace, and
+ * the problems the compiler finds in each of `examples` (file path to code).
+ */
+function readApi(examples: ReadonlyMap<string, string>): Api {
   const cfg = ts.getParsedCommandLineOfConfigFile(
     join(repoRoot, 'tsconfig.json'),
     {},
@@ -85,13 +99,13 @@ function readApi(example: string): Api {
   const host = ts.createCompilerHost(options);
   const { getSourceFile, fileExists, readFile } = host;
   host.getSourceFile = (name, language, ...rest) =>
-    name === EXAMPLE_PATH
-      ? ts.createSourceFile(name, example, language)
+    examples.has(name)
+      ? ts.createSourceFile(name, examples.get(name)!, language)
       : getSourceFile.call(host, name, language, ...rest);
-  host.fileExists = (name) => name === EXAMPLE_PATH || fileExists.call(host, name);
-  host.readFile = (name) => (name === EXAMPLE_PATH ? example : readFile.call(host, name));
+  host.fileExists = (name) => examples.has(name) || fileExists.call(host, name);
+  host.readFile = (name) => examples.get(name) ?? readFile.call(host, name);
   const roots = Object.values(ENTRIES).map((f) => join(repoRoot, f));
-  const program = ts.createProgram([...roots, EXAMPLE_PATH], options, host);
+  const program = ts.createProgram([...roots, ...examples.keys()], options, host);
   const checker = program.getTypeChecker();
 
   const exports = new Map<string, string>();
@@ -112,13 +126,15 @@ function readApi(example: string): Api {
     }
   }
 
-  const sf = program.getSourceFile(EXAMPLE_PATH)!;
-  const exampleProblems = [
-    ...program.getSyntacticDiagnostics(sf),
-    ...program.getSemanticDiagnostics(sf),
-  ].map((d) => {
-    const line = d.start === undefined ? '?' : sf.getLineAndCharacterOfPosition(d.start).line + 1;
-    return `example line ${line}: ${ts.flattenDiagnosticMessageText(d.messageText, '\n')}`;
+  const exampleProblems = [...examples.keys()].flatMap((path) => {
+    const sf = program.getSourceFile(path)!;
+    const file = path.split('/').pop();
+    return [...program.getSyntacticDiagnostics(sf), ...program.getSemanticDiagnostics(sf)].map(
+      (d) => {
+        const at = d.start === undefined ? '?' : sf.getLineAndCharacterOfPosition(d.start).line + 1;
+        return `${file} line ${at}: ${ts.flattenDiagnosticMessageText(d.messageText, '\n')}`;
+      },
+    );
   });
   return { exports, members, exampleProblems };
 }
@@ -126,9 +142,15 @@ function readApi(example: string): Api {
 describe(DOC, () => {
   const text = readFileSync(join(repoRoot, DOC), 'utf8');
   const { example, other } = codeOf(text);
+  const readme = readmeSnippet(readFileSync(join(repoRoot, 'README.md'), 'utf8'));
   let api: Api;
   beforeAll(() => {
-    api = readApi(example ?? '');
+    api = readApi(
+      new Map([
+        [EXAMPLE_PATH, example ?? ''],
+        [README_PATH, README_PAGE + (readme ?? '')],
+      ]),
+    );
   }, 120_000);
 
   it('has a complete example: the default agent, a Mixamo character, click-to-point', () => {
@@ -144,7 +166,10 @@ describe(DOC, () => {
     expect(example).toMatch(/renderer\.render\(scene, camera\)/);
   });
 
-  it('type-checks its example against the sources', () => {
+  it("type-checks its example and the README's snippet against the sources", () => {
+    expect(readme, "README.md's Embedding section has a ```ts block").not.toBeNull();
+    // The README shows what the guide's page does: the point finished on the character's finger.
+    expect(readme).toMatch(/binding\.show\(agent\)/);
     expect(api.exampleProblems).toEqual([]);
   });
 
