@@ -21,7 +21,7 @@ import {
 } from '../support/compressedGlb.ts';
 import { describeNeeding, itNeeding } from '../support/skips.ts';
 import { DemoSession, demoMissing } from './demoPage.ts';
-import { angleDeg, distance, first, sub, tPosed, type P3 } from './demoProbe.ts';
+import { distance, first, type P3 } from './demoProbe.ts';
 
 /** Points in front of the character (it stands at the origin facing +Z): to its left and high, to its right and low. */
 const TARGETS: P3[] = [
@@ -34,7 +34,7 @@ const MAX_MISS_DEG = 1;
 describeNeeding(demoMissing, 'the demo with the avatars people use, in Chromium', () => {
   let page: Page;
   const demo = new DemoSession();
-  const { errors, framesSince, currentFrame, screenOf, waitIdle, waitResult } = demo;
+  const { errors, framesSince, currentFrame, waitIdle } = demo;
   /** Every URL the page requested. */
   const requested: string[] = [];
   let dir: string;
@@ -66,34 +66,7 @@ describeNeeding(demoMissing, 'the demo with the avatars people use, in Chromium'
 
   /** Points at `target` (a click on the lamp where null); the finger's miss at the hold. */
   async function pointMiss(file: string, target: P3 | null): Promise<number> {
-    await waitIdle();
-    const from = await currentFrame();
-    if (target) {
-      const refused = await page.evaluate(
-        (t) => (window as any).rlanimateDemo.pointAt(t[0], t[1], t[2]),
-        target,
-      );
-      expect(refused).toBeNull();
-    } else {
-      const [x, y] = await screenOf('lamp');
-      await page.mouse.click(x, y);
-    }
-    await waitResult();
-    const result = await page.evaluate(() => (window as any).rlanimateDemo.lastResult);
-    const drawn = (await framesSince(from)).filter((f) => f.characters[0]?.label === file);
-    expect(drawn.some((f) => tPosed(f.characters[0]))).toBe(false);
-    const side = result.arm === 'left' ? 'Left' : 'Right';
-    const apex = result.finger.apexStep;
-    const nearest = drawn
-      .filter((f) => f.characters[0].step !== null)
-      .reduce((best, f) =>
-        Math.abs(f.characters[0].step! - apex) <= Math.abs(best.characters[0].step! - apex)
-          ? f
-          : best,
-      );
-    const bones = nearest.characters[0].joints;
-    const base = bones[`${side}HandIndex1`];
-    return angleDeg(sub(bones[`${side}HandIndex4`], base), sub(target ?? nearest.marker!, base));
+    return (await demo.pointAndMeasure(target, (label) => label === file)).measured;
   }
 
   /** How far each hand travels over a wave of the right arm. */

@@ -20,7 +20,7 @@ import {
   shippedManifest,
   xbot,
 } from './demoPage.ts';
-import { angleDeg, first, largestMove, startJump, sub, tPosed, type P3 } from './demoProbe.ts';
+import { first, largestMove, startJump, tPosed, type P3 } from './demoProbe.ts';
 
 /** World points in front of the character (it stands at the origin facing +Z). */
 const XBOT_TARGETS: P3[] = [
@@ -205,45 +205,15 @@ describeNeeding(demoMissing, 'demo in Chromium', () => {
       // measurement, against the panel's number.
       const rows: { target: string; measured: number; panel: number }[] = [];
       for (const target of [null, ...XBOT_TARGETS]) {
-        await waitIdle();
-        const from = await currentFrame();
-        if (target) {
-          const refused = await page.evaluate(
-            (t) => (window as any).rlanimateDemo.pointAt(t[0], t[1], t[2]),
-            target,
-          );
-          expect(refused).toBeNull();
-        } else {
-          const [x, y] = await screenOf('lamp');
-          await page.mouse.click(x, y);
-        }
-        await waitResult();
-        const result = await page.evaluate(() => (window as any).rlanimateDemo.lastResult);
-        const drawn = (await framesSince(from)).filter((f) =>
-          f.characters[0]?.label.includes('xbot'),
-        );
-        expect(drawn.some((f) => tPosed(f.characters[0]))).toBe(false);
-        const side = result.arm === 'left' ? 'Left' : 'Right';
-        const apex = result.finger.apexStep;
-        const nearest = drawn
-          .filter((f) => f.characters[0].step !== null)
-          .reduce((best, f) =>
-            Math.abs(f.characters[0].step! - apex) <= Math.abs(best.characters[0].step! - apex)
-              ? f
-              : best,
-          );
-        const bones = nearest.characters[0].joints;
-        const base = bones[`${side}HandIndex1`];
-        const measured = angleDeg(
-          sub(bones[`${side}HandIndex4`], base),
-          sub(target ?? nearest.marker!, base),
+        const { result, measured, step, apex } = await demo.pointAndMeasure(target, (label) =>
+          label.includes('xbot'),
         );
         const panel = Number(
           (await page.$eval('#m-pointing', (e) => e.textContent))!.replace('°', ''),
         );
         const name = target ? `(${target.join(', ')})` : 'the lamp';
         console.log(
-          `X Bot at ${name}, ${side.toLowerCase()} arm: ${measured.toFixed(2)} deg on its bones, panel ${panel.toFixed(1)} (step ${nearest.characters[0].step}, apex ${apex})`,
+          `X Bot at ${name}, ${result.arm} arm: ${measured.toFixed(2)} deg on its bones, panel ${panel.toFixed(1)} (step ${step}, apex ${apex})`,
         );
         rows.push({ target: name, measured, panel });
       }

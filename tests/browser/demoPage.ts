@@ -7,10 +7,19 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Browser, Page } from 'playwright-core';
 import type { PreviewServer } from 'vite';
+import { expect } from 'vitest';
 import { repoRoot } from '../support/helpers.ts';
 import { clipsMissing, mixamo } from '../support/mixamoData.ts';
 import { browserMissing, closePreview, launchChromium, previewDemo } from '../support/chromium.ts';
-import { PROBED, installProbe, type ProbedFrame } from './demoProbe.ts';
+import {
+  PROBED,
+  angleDeg,
+  installProbe,
+  sub,
+  tPosed,
+  type P3,
+  type ProbedFrame,
+} from './demoProbe.ts';
 
 /** Why the demo's browser tests skip here (Chromium or the demo's build is missing), or null. */
 export const demoMissing = browserMissing();
@@ -150,4 +159,47 @@ export class DemoSession {
     this.page.waitForFunction(() => (window as any).rlanimateDemo.lastResult !== null, null, {
       timeout: 60_000,
     });
+
+  /**
+   * Points the first character at `target` (a real click on the lamp where null) once idle, and
+   * measures its finger as drawn: at the drawn frame nearest the hold, the angle between its
+   * own Index1 to Index4 bones and the line from Index1 to the target. `drawnBy` picks the
+   * character's frames by its label. No frame may show it T-posed.
+   */
+  readonly pointAndMeasure = async (target: P3 | null, drawnBy: (label: string) => boolean) => {
+    await this.waitIdle();
+    const from = await this.currentFrame();
+    if (target) {
+      const refused = await this.page.evaluate(
+        (t) => (window as any).rlanimateDemo.pointAt(t[0], t[1], t[2]),
+        target,
+      );
+      expect(refused).toBeNull();
+    } else {
+      const [x, y] = await this.screenOf('lamp');
+      await this.page.mouse.click(x, y);
+    }
+    await this.waitResult();
+    const result = await this.page.evaluate(() => (window as any).rlanimateDemo.lastResult);
+    const drawn = (await this.framesSince(from)).filter(
+      (f) => f.characters[0] && drawnBy(f.characters[0].label),
+    );
+    expect(drawn.some((f) => tPosed(f.characters[0]))).toBe(false);
+    const side = result.arm === 'left' ? 'Left' : 'Right';
+    const apex = result.finger.apexStep;
+    const nearest = drawn
+      .filter((f) => f.characters[0].step !== null)
+      .reduce((best, f) =>
+        Math.abs(f.characters[0].step! - apex) <= Math.abs(best.characters[0].step! - apex)
+          ? f
+          : best,
+      );
+    const bones = nearest.characters[0].joints;
+    const base = bones[`${side}HandIndex1`];
+    const measured = angleDeg(
+      sub(bones[`${side}HandIndex4`], base),
+      sub(target ?? nearest.marker!, base),
+    );
+    return { result, measured, step: nearest.characters[0].step!, apex };
+  };
 }
