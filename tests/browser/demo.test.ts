@@ -6,6 +6,7 @@
 import type { Browser, Page } from 'playwright-core';
 import type { PreviewServer } from 'vite';
 import { afterAll, beforeAll, expect, it } from 'vitest';
+import { HEAD_RADIUS_M } from '../../src/metrics/handClearance.ts';
 import { describeNeeding } from '../support/skips.ts';
 import { DemoSession, demoMissing, shippedManifest } from './demoPage.ts';
 import {
@@ -246,6 +247,47 @@ describeNeeding(demoMissing, 'demo in Chromium', () => {
     expect(run.at(-1)!.weight).toBe(0);
     expect(distance(run.at(-1)!.joints.RightHand, restHand)).toBeLessThan(0.08);
   }, 90_000);
+
+  it("a point 0.5 m in front of the chest: the fingertip stops short of it, the mannequin's own finger on it", async () => {
+    await waitIdle();
+    const chest = first(await framesSince((await currentFrame()) - 2)).at(-1)!.joints.Spine2;
+    const target: P3 = [chest[0], chest[1], chest[2] + 0.5];
+    const { result, measured, bones } = await demo.pointAndMeasure(target, () => true);
+    const side = result.arm === 'left' ? 'Left' : 'Right';
+    const shoulder = bones[`${side}Arm`];
+    const reach = distance(bones[`${side}HandIndex4`], shoulder) / distance(target, shoulder);
+    console.log(
+      `0.5 m in front of the chest: finger ${measured.toFixed(2)} deg on the mannequin's bones, fingertip at ${reach.toFixed(2)} of the target's distance from the shoulder`,
+    );
+    expect(measured).toBeLessThanOrEqual(1);
+    expect(reach).toBeLessThan(1); // the arm bends: the fingertip short of the target
+  }, 90_000);
+
+  it('waves at exaggerations 0, 0.5 and 1 keep the waving hand off the head', async () => {
+    for (const exaggeration of [0, 0.5, 1]) {
+      await waitIdle();
+      const from = await currentFrame();
+      await page.evaluate((x) => (window as any).rlanimateDemo.wave('right', x), exaggeration);
+      await waitIdle();
+      const run = first(await framesSince(from));
+      // The head's centre about a head radius above the Head bone (the base of the skull).
+      const nearest = Math.min(
+        ...run.map((c) => {
+          const head = c.joints.Head;
+          const centre: P3 = [head[0], head[1] + HEAD_RADIUS_M, head[2]];
+          return Math.min(
+            distance(c.joints.RightHand, centre),
+            distance(c.joints.RightHandIndex4, centre),
+          );
+        }),
+      );
+      console.log(
+        `wave at ${exaggeration}: the hand at least ${(100 * nearest).toFixed(1)} cm from the head's centre`,
+      );
+      expect(run.length).toBeGreaterThan(10);
+      expect(nearest).toBeGreaterThan(HEAD_RADIUS_M + 0.05);
+    }
+  }, 120_000);
 
   it('the embedding page idles, then points over the idle at a click', async () => {
     const embed = await browser.newPage({

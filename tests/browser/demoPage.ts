@@ -200,6 +200,6 @@ export class DemoSession {
       sub(bones[`${side}HandIndex4`], base),
       sub(target ?? nearest.marker!, base),
     );
-    return { result, measured, step: nearest.characters[0].step!, apex };
+    return { result, measured, step: nearest.characters[0].step!, apex, bones };
   };
 }
