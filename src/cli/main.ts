@@ -26,7 +26,8 @@ const commands: Record<
   fuzz: fuzzCommand,
 };
 
-const usages: Record<string, string> = {
+/** Each command's usage, as `--help` prints it (docs/contract.md, "Command line", lists them). */
+export const usages: Record<string, string> = {
   metrics: metricsUsage,
   fk: fkUsage,
   dataset: datasetUsage,
