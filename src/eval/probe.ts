@@ -21,16 +21,13 @@ import {
   handHeadPenetrationM,
   holdDriftM,
   maxJointStepM,
-  segmentDistance,
   speedSpikeRatio,
   torsoPenetrationM,
   waveSwings,
   wristTravelM,
-  HEAD_RADIUS_M,
-  TORSO_RADIUS_M,
   type HeadSequence,
 } from '../metrics/index.ts';
-import { describeLocalPose } from '../rig/description.ts';
+import { bodyTargetProblem } from '../rig/bodyTarget.ts';
 import { createPoseBuffers, fkRig } from '../rig/fk.ts';
 import { shoulderRestPosition, type Arm, type Gesture } from '../rig/objective.ts';
 import type { Rig } from '../rig/rig.ts';
@@ -53,7 +50,6 @@ export const AIMED_TARGETS = 50;
 export const WAVE_EXAGGERATIONS = [0, 0.5, 1];
 export const DURATION_SCALES = [0.4, 1.5];
 /** A target this close to the torso's axis or the head is on the body, not something to point at. */
-const BODY_MARGIN_M = 0.05;
 
 export type Side = 'own' | 'across';
 
@@ -148,14 +144,6 @@ export function probeTargets(rig: Rig, count: number, seed: number): ProbeTarget
     throw new Error(`targets must be an integer from 1 to ${MAX_PROBE_TARGETS}, not ${count}`);
   const rng = new SeededRandom(seed);
   const out: ProbeTarget[] = [];
-  // The torso's axis and the head at rest, as the penetration metrics take them.
-  const d = describeLocalPose(rig, rig.neutral);
-  const hips = [0, 0, 0];
-  const neck = [0, 1, 2].map((c) => (d[12 + c] + d[12 + 15 + c]) / 2);
-  const rest = fkRig(rig, rig.neutral).positions;
-  const headAt = (name: string) => [0, 1, 2].map((c) => rest[rig.index(name) * 3 + c]);
-  const head = headAt('Head'),
-    top = headAt('HeadTop_End');
   const [az0, az1] = PROBE_RANGES.azimuth,
     [el0, el1] = PROBE_RANGES.elevation,
     [r0, r1] = PROBE_RANGES.distance;
@@ -171,8 +159,7 @@ export function probeTargets(rig: Rig, count: number, seed: number): ProbeTarget
       s[1] + r * Math.sin(el),
       s[2] + r * Math.cos(az) * Math.cos(el),
     ];
-    if (segmentDistance(hips, neck, target, target) < TORSO_RADIUS_M + BODY_MARGIN_M) continue;
-    if (segmentDistance(head, top, target, target) < HEAD_RADIUS_M + BODY_MARGIN_M) continue;
+    if (bodyTargetProblem(rig, target)) continue;
     out.push({ arm, target, distance: r, side: own * target[0] >= 0 ? 'own' : 'across' });
   }
   return out;

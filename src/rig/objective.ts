@@ -3,6 +3,7 @@
  * "Encodings"): point carries the unit vector from the pointing shoulder's rest position to the
  * target, wave its exaggeration three times; t runs 1..N.
  */
+import { bodyTargetProblem } from './bodyTarget.ts';
 import { fkRig } from './fk.ts';
 import type { Rig } from './rig.ts';
 
@@ -55,6 +56,8 @@ export function gestureHead(rig: Rig, gesture: Gesture): Float64Array {
   head[1] = rig.armCode[gesture.arm];
   if (gesture.type === 'point') {
     head.set(pointDirection(rig, gesture.target, gesture.arm), 2);
+    const onBody = bodyTargetProblem(rig, gesture.target);
+    if (onBody) throw new Error(`point: ${onBody}`);
   } else if (gesture.type === 'wave') {
     const e = gesture.exaggeration;
     if (!Number.isFinite(e) || e < 0 || e > 1)

@@ -465,3 +465,31 @@ describe('the library', () => {
     expect(() => agent.point({ target: ['1', 0, 1] as any })).toThrow('not ["1", 0, 1]');
   });
 });
+
+describe('a target on the body: one rule for the library and the CLI, turning or not', () => {
+  // In front of the chest, 2 cm off it: inside the torso's capsule and its margin.
+  const chest: [number, number, number] = [0, 0.35, 0.1];
+
+  it('point() refuses it, naming the torso, with and without turn', async () => {
+    const pool = await loadTiny();
+    expect(() => pool.agents[0].point({ target: chest })).toThrow(/own torso \(within 5 cm/);
+    // Turning, the turn's own rule (no direction to turn in) speaks first.
+    expect(() => pool.agents[0].point({ target: chest, turn: true })).toThrow(/own (body|torso)/);
+    // Just off the margin it points.
+    expect(() => pool.agents[0].point({ target: [0, 0.35, 0.4] })).not.toThrow();
+  });
+
+  it('generate refuses it in one line, exit 2', async () => {
+    const r = await cli(
+      'generate',
+      '--type',
+      'point',
+      `--target=${chest.join(',')}`,
+      '--out',
+      join(mkdtempSync(join(tmpdir(), 'rlanimate-body-')), 'p.json'),
+    );
+    expect(r.status).toBe(2);
+    expect(r.stderr.trim().split('\n')).toHaveLength(1);
+    expect(r.stderr).toMatch(/own torso \(within 5 cm of it\)/);
+  });
+});
