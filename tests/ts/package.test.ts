@@ -234,7 +234,7 @@ describe('the packed package, installed into an empty Vite project', () => {
     expect(got.closestDeg).toBeLessThan(30);
   }, 60_000);
 
-  it('resolves each entry of its exports map in Node: rlanimate, rlanimate/tools, rlanimate/node', () => {
+  it('resolves each entry of its exports map in Node: rlanimate, rlanimate/tools, rlanimate/node, rlanimate/package.json, and the root by require', () => {
     const r = run('node', [
       '--input-type=module',
       '-e',
@@ -243,6 +243,16 @@ describe('the packed package, installed into an empty Vite project', () => {
     ]);
     expectOk(r);
     expect(JSON.parse(r.stdout)).toEqual(['function', 'function', 'function', 'function', false]);
+    // A tool that reads the package's own package.json, and a require() of it.
+    const meta = run('node', [
+      '--input-type=module',
+      '-e',
+      `import { createRequire } from 'node:module';
+      const require = createRequire(process.cwd() + '/');
+      console.log(JSON.stringify([require('rlanimate/package.json').name, typeof require('rlanimate').AgentPool]));`,
+    ]);
+    expectOk(meta);
+    expect(JSON.parse(meta.stdout)).toEqual(['rlanimate', 'function']);
   }, 60_000);
 
   it("runs generate and bench outside the repository, on the package's default agent", () => {
