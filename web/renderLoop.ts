@@ -4,7 +4,11 @@
  * metrics read, the hand's speed, and the replay's progress.
  */
 import { canonicalRig as rig, type GestureAgent } from '../src/index.ts';
+import { descriptionPositionOffset } from '../src/tools.ts';
 import type { DemoState } from './demoState.ts';
+
+/** Where the left hand's position lies in a description, whose speed the panel shows. */
+const HAND = descriptionPositionOffset(rig, 'LeftHand');
 
 export class RenderLoop {
   private last = performance.now();
@@ -30,9 +34,9 @@ export class RenderLoop {
     this.handSpeed =
       n > 1
         ? Math.hypot(
-            t[n - 1][21] - t[n - 2][21],
-            t[n - 1][22] - t[n - 2][22],
-            t[n - 1][23] - t[n - 2][23],
+            t[n - 1][HAND] - t[n - 2][HAND],
+            t[n - 1][HAND + 1] - t[n - 2][HAND + 1],
+            t[n - 1][HAND + 2] - t[n - 2][HAND + 2],
           ) * rig.fps
         : 0;
     this.steppedSinceFrame = true;
