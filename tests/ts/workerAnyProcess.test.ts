@@ -44,7 +44,8 @@ async function trace(pool: AgentPool) {
 describe('worker: true in Node, from the sources', () => {
   it('after an in-thread pool of the default agent: the in-thread poses and events', async () => {
     await AgentPool.load(defaultModels(), rig);
-    // What used to kill the process: onnxruntime-web's global Worker, worker_threads' own.
+    // The in-thread pool leaves onnxruntime-web's global Worker (worker_threads' own) behind,
+    // which the worker engine must not take for a browser's.
     expect(typeof (globalThis as { Worker?: unknown }).Worker).toBe('function');
     const here = await trace(await AgentPool.load(read, rig, { size: 2 }));
     const pool = await AgentPool.load(read, rig, { size: 2, worker: true });
