@@ -22,9 +22,8 @@ CONFIG = replace(tiny(), aim_weight=1.0, steady_weight=1.0, body_weight=1.0)
 class FakeChunk:
     """The fields task_terms reads, for one chunk of `poses` [L, 45] with the right arm."""
 
-    def __init__(self, poses, target, kind=1.0, hold=None, reference=1.0):
+    def __init__(self, poses, target, kind=1.0, hold=None):
         length = poses.shape[0]
-        self.reference = torch.tensor([reference])
         self.mask = torch.ones(1, length)
         self.gesturing = torch.tensor([[0.0, 1.0]])
         self.objective = torch.zeros(1, length, 6)
@@ -33,9 +32,9 @@ class FakeChunk:
         self.target = torch.tensor([target], dtype=torch.float32)
 
 
-def terms(poses, target, kind=1.0, reference=1.0, config=CONFIG):
+def terms(poses, target, kind=1.0):
     _, fingers, points = ENV.body(poses)
-    return task_terms(fingers, points, FakeChunk(poses, target, kind, reference=reference), config)
+    return task_terms(fingers, points, FakeChunk(poses, target, kind), CONFIG)
 
 
 def test_torch_segment_distance_agrees_with_the_metric():
@@ -58,19 +57,6 @@ def test_aim_is_zero_on_the_target_and_grows_with_the_miss():
     assert float(terms(rest, off).aim) > 0.2
     # A wave has no target: no aim term whatever the finger does.
     assert float(terms(rest, off, kind=2.0).aim) == 0.0
-
-
-def test_without_aim_on_references_only_task_episodes_are_aimed_and_held():
-    config = replace(CONFIG, aim_on_references=False)
-    rest = ENV.neutral_action[None].expand(4, -1).clone()
-    moving = (rest + torch.linspace(0, 0.2, 4)[:, None]).clamp(0, 1)
-    off = [0.0, -1.0, 1.0]
-    assert float(terms(moving, off, config=config).aim) == 0.0
-    assert float(terms(moving, off, config=config).steady) == 0.0
-    task = terms(moving, off, reference=0.0, config=config)
-    assert float(task.aim) > 0.2 and float(task.steady) > 0.01
-    # The body term is the same either way.
-    assert float(terms(moving, off, config=config).body) == float(terms(moving, off).body)
 
 
 def test_steady_counts_fingertip_travel_within_the_hold():

@@ -59,9 +59,6 @@ class TrainConfig:
     # of pointing draws are task episodes: a target no clip was aimed at, and no motion to imitate.
     task_probability: float = 0.0
     aim_weight: float = 0.0
-    # Whether the aim and steady terms also apply to episodes with a reference to imitate (False:
-    # task episodes only, so a clip's own arm is imitated undisturbed; the body term applies to all).
-    aim_on_references: bool = True
     aim_delta: float = 0.035  # the finger's chord to the target's direction, about 2 degrees
     steady_weight: float = 0.0
     steady_delta: float = 0.002  # metres a step of the fingertip over the hold

@@ -98,24 +98,20 @@ def task_terms(
       as the chord between the finger and the direction from its base to the target;
     - steady: the fingertip's travel from one step to the next within the hold;
     - body: each arm's capsules kept `body_margin_m` clear of the torso and the head (body.py),
-      and a waving hand `face_clearance_m` clear of the head.
-    Without `aim_on_references`, aim and steady count on task episodes (reference 0) only."""
+      and a waving hand `face_clearance_m` clear of the head."""
     c, length = chunk.mask.shape
     mask = chunk.mask.reshape(-1)
     side = chunk.gesturing.argmax(-1).repeat_interleave(length)  # 0 left, 1 right
     rows = torch.arange(side.shape[0])
     base, tip = points["base"][rows, side], points["tip"][rows, side]
     pointing = (chunk.objective[..., 0].reshape(-1) == 1.0).float()
-    aiming = pointing  # the rows the aim and steady terms count
-    if not config.aim_on_references:
-        aiming = pointing * (1 - chunk.reference).repeat_interleave(length)
-    hold = chunk.hold.reshape(-1) * mask * aiming
+    hold = chunk.hold.reshape(-1) * mask * pointing
     target = chunk.target.repeat_interleave(length, 0)
     chord = (fingers[rows, side] - F.normalize(target - base, dim=-1)).norm(dim=-1)
     aim_miss = F.huber_loss(chord, torch.zeros_like(chord), delta=config.aim_delta, reduction="none")
     aim = (aim_miss * hold).sum() / hold.sum().clamp_min(1) / config.aim_delta
     tips = tip.reshape(c, length, 3)
-    held = chunk.hold[:, 1:] * chunk.hold[:, :-1] * chunk.mask[:, 1:] * aiming.reshape(c, length)[:, 1:]
+    held = chunk.hold[:, 1:] * chunk.hold[:, :-1] * chunk.mask[:, 1:] * pointing.reshape(c, length)[:, 1:]
     travel = (tips[:, 1:] - tips[:, :-1]).norm(dim=-1)
     steady_miss = F.huber_loss(travel, torch.zeros_like(travel), delta=config.steady_delta, reduction="none")
     steady = (steady_miss * held).sum() / held.sum().clamp_min(1) / config.steady_delta
