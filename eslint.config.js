@@ -1,10 +1,10 @@
 import js from '@eslint/js';
 import tseslint from 'typescript-eslint';
 
-/** A module of src/ behind the package's entries (src/index.ts, src/tools.ts, src/node.ts). */
-const DEEP_IMPORT = '(^|[/])src[/](?!(index|tools|node)[.]ts$)';
+/** A module of src/ behind the package's entries (src/index.ts, tools.ts, node.ts, worker.ts). */
+const DEEP_IMPORT = '(^|[/])src[/](?!(index|tools|node|worker)[.]ts$)';
 const ENTRIES_ONLY =
-  "Import from the package's entries: src/index.ts ('rlanimate'), src/tools.ts ('rlanimate/tools') or src/node.ts ('rlanimate/node').";
+  "Import from the package's entries: src/index.ts ('rlanimate'), src/tools.ts ('rlanimate/tools'), src/node.ts ('rlanimate/node') or src/worker.ts ('rlanimate/worker').";
 
 export default tseslint.config(
   {
@@ -22,7 +22,8 @@ export default tseslint.config(
   },
   {
     // The demo is one user of the package: it imports the package's entries (src/index.ts,
-    // src/tools.ts, src/node.ts), never a module behind them, so an embedder can do all it does.
+    // src/tools.ts, src/node.ts, src/worker.ts), never a module behind them, so an embedder can
+    // do all it does.
     files: ['web/**/*.ts'],
     rules: {
       'no-restricted-imports': [

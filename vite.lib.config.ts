@@ -1,6 +1,8 @@
 /**
  * The npm package build (Vite library mode): typed ES modules in dist/lib, with three and
- * onnxruntime-web left to the application (peer dependencies). Types: tsconfig.lib.json.
+ * onnxruntime-web left to the application (peer dependencies), and the command line (cli.js,
+ * which bin/rlanimate.mjs runs) sharing their chunks. No source maps: the package ships no
+ * sources for them to show. Types: tsconfig.lib.json.
  * Run: npm run build:lib (both builds: the library, then its worker)
  */
 import { defineConfig, type Plugin } from 'vite';
@@ -8,8 +10,7 @@ import { defineConfig, type Plugin } from 'vite';
 /**
  * The default agent's `new URL(..., import.meta.url)`s (src/agent/defaultModels.ts) carry
  * `@vite-ignore`, so this build leaves them as they are instead of inlining the models; the
- * marker is blanked out of the output (same length: the source map still fits), so the
- * application's bundler does copy the files.
+ * marker is blanked out of the output, so the application's bundler does copy the files.
  */
 const unmarkModelUrls: Plugin = {
   name: 'rlanimate:unmark-model-urls',
@@ -22,20 +23,21 @@ const unmarkModelUrls: Plugin = {
 };
 
 /**
- * The models' worker (agent/workerEngine.ts) ships as its own module, dist/lib/worker.js (built
- * by `--mode worker`), importing onnxruntime-web like the rest: left alone, library mode would
- * bundle it with onnxruntime and its wasm inlined. The worker's URL is hidden from this build
- * behind a placeholder and written back as `new Worker(new URL('./worker.js', import.meta.url))`,
- * the pattern an application's bundler (Vite) bundles a worker from.
+ * The models' worker (agent/inferenceWorker.ts) ships as its own module, dist/lib/worker.js
+ * (built by `--mode worker`), importing onnxruntime-web like the rest: left alone, library mode
+ * would bundle it with onnxruntime and its wasm inlined. The URL that `rlanimate/worker`
+ * (src/worker.ts) starts it from is hidden from this build behind a placeholder and written back
+ * as `new Worker(new URL('./worker.js', import.meta.url))`, the pattern an application's bundler
+ * (Vite) bundles a worker from.
  */
-const WORKER_URL = /new URL\('\.\/inferenceWorker\.ts', import\.meta\.url\)/;
+const WORKER_URL = /new URL\('\.\/agent\/inferenceWorker\.ts', import\.meta\.url\)/;
 const shipWorker: Plugin = {
   name: 'rlanimate:ship-worker',
   enforce: 'pre',
   transform(code, id) {
-    if (!id.endsWith('/src/agent/workerEngine.ts')) return null;
+    if (!id.endsWith('/src/worker.ts')) return null;
     if (!WORKER_URL.test(code))
-      this.error("workerEngine.ts no longer names './inferenceWorker.ts'");
+      this.error("src/worker.ts no longer names './agent/inferenceWorker.ts'");
     return { code: code.replace(WORKER_URL, '__RLANIMATE_WORKER_URL__'), map: null };
   },
   renderChunk(code) {
@@ -52,6 +54,9 @@ const ENTRIES: Record<string, string> = {
   rlanimate: 'src/index.ts',
   tools: 'src/tools.ts',
   node: 'src/node.ts',
+  /** `rlanimate/worker`, the entry that makes `worker: true` start worker.js in a browser. */
+  modelsWorker: 'src/worker.ts',
+  cli: 'src/cli/main.ts',
 };
 const WORKER_ENTRY: Record<string, string> = { worker: 'src/agent/inferenceWorker.ts' };
 
@@ -61,7 +66,7 @@ export default defineConfig(({ mode }) => ({
   build: {
     outDir: 'dist/lib',
     emptyOutDir: false, // the types are written beside it
-    sourcemap: true,
+    sourcemap: false,
     target: 'es2022',
     lib: {
       entry: mode === 'worker' ? WORKER_ENTRY : ENTRIES,

@@ -12,6 +12,7 @@ import {
   restPoseOf,
   type Arm,
 } from '../src/index.ts';
+import '../src/worker.ts'; // worker: true (?worker=1)
 import { fetchCharacter } from './characters.ts';
 import { enableGestures, wireUi } from './controls.ts';
 import { addCharacter, replaceCharacter, useIdle } from './demoCharacters.ts';

@@ -141,7 +141,7 @@ export class GestureAgent {
   /** What a binding shows: between the last two stepped poses, by the time into the next step (pool.update). */
   readonly displayPose: Float64Array;
   /** The real description d' [DESCRIPTION_SIZE] of `pose`. */
-  readonly description = new Float64Array(DESCRIPTION_SIZE);
+  readonly description: Float64Array = new Float64Array(DESCRIPTION_SIZE);
   /** The pose the joints outside the action are taken from: restPose, or the last start pose given. */
   readonly stance: Float64Array;
   /** The current gesture's condition row c [C]. */

@@ -1,4 +1,4 @@
-/** The models' worker of a pool loaded with `worker: true` (agent/workerEngine.ts starts it). */
+/** The models' worker of a pool loaded with `worker: true` (src/worker.ts starts it in a browser). */
 import { serveInference } from './inferenceServer.ts';
 import type { Endpoint } from './workerProtocol.ts';
 

@@ -73,7 +73,7 @@ export function isMovingTarget(t: unknown): t is (() => ArrayLike<number>) | Wor
 /** Reads a moving target, in the embedder's root frame, into a buffer of its own. */
 export class TargetReader {
   /** The latest point read. */
-  readonly point = new Float64Array(3);
+  readonly point: Float64Array = new Float64Array(3);
   private readonly world = new WorldPoint();
 
   constructor(

@@ -11,6 +11,7 @@ import { NodeThreadWorker, threadScriptUrl, workerIsThread } from './nodeThreadW
 import type { ModelReader } from './sessions.ts';
 import { buffersOf, type BatchWriter, type StepOutput } from './stepBatch.ts';
 import type { CoreOptions, StepEngine } from './stepCore.ts';
+import { workerStarter } from './workerStarter.ts';
 import {
   errorData,
   errorFrom,
@@ -28,8 +29,8 @@ interface Pending {
 /**
  * A new models' worker. In Node it is a thread of its own (agent/nodeThreadWorker.ts), whatever
  * global Worker is there: onnxruntime-web sets worker_threads' as one once a session exists,
- * which cannot run a Web Worker's module. Elsewhere Vite bundles it from this literal
- * `new Worker(new URL(...))`.
+ * which cannot run a Web Worker's module. Elsewhere it is the Web Worker that the
+ * `rlanimate/worker` entry starts (agent/workerStarter.ts), where the application imported it.
  */
 function openWorker(): Endpoint {
   if (workerIsThread()) return new NodeThreadWorker(threadScriptUrl(import.meta.url));
@@ -37,7 +38,12 @@ function openWorker(): Endpoint {
     throw new Error(
       "worker: true runs the models in a Web Worker, and there is no Worker here: leave 'worker' unset to run them in this thread",
     );
-  return new Worker(new URL('./inferenceWorker.ts', import.meta.url), { type: 'module' });
+  const start = workerStarter();
+  if (!start)
+    throw new Error(
+      "worker: true in a browser runs the package's models' worker, which the application imports once: add import 'rlanimate/worker' (so that its bundler emits the worker), or leave 'worker' unset to run the models in this thread",
+    );
+  return start();
 }
 
 class WorkerEngine implements StepEngine {

@@ -30,7 +30,7 @@ export const CROSS_ORIGIN_ISOLATED = {
   'Cross-Origin-Embedder-Policy': 'require-corp',
 };
 /** The package's root: src/bench/ is two folders below it. */
-const root = fileURLToPath(new URL('../../', import.meta.url));
+const root = fileURLToPath(new URL(/* @vite-ignore */ '../../', import.meta.url));
 
 /** Why the browser benchmark cannot run here, or null when it can. */
 export function browserBenchMissing(): string | null {

@@ -5,4 +5,6 @@ import { fileURLToPath } from 'node:url';
  * find it from any working directory. Installed, it holds agent.json and step.onnx; in the
  * repository, the three per-model files as well.
  */
-export const DEFAULT_MODELS_DIR = fileURLToPath(new URL('../../public/models', import.meta.url));
+export const DEFAULT_MODELS_DIR = fileURLToPath(
+  new URL(/* @vite-ignore */ '../../public/models', import.meta.url),
+);

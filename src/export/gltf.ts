@@ -5,7 +5,7 @@
  * frame's bone rotations come from MixamoBinding, as the character in the demo gets them.
  */
 import { AnimationClip, QuaternionKeyframeTrack } from 'three';
-import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
+import { GLTFExporter } from 'three/addons/exporters/GLTFExporter.js';
 import type { Rig } from '../rig/rig.ts';
 import { MixamoBinding } from '../three/MixamoBinding.ts';
 import { createMannequin } from '../three/mannequin.ts';

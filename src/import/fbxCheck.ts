@@ -4,7 +4,7 @@
  * inside (or allocate gigabytes); walking the node records first turns those cases into one
  * message that says what is wrong and where. The layout is the one FBXLoader's BinaryParser reads.
  */
-import { unzlibSync } from 'three/examples/jsm/libs/fflate.module.js';
+import { unzlibSync } from 'fflate';
 
 export class ImportError extends Error {
   override name = 'ImportError';

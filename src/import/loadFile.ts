@@ -5,8 +5,8 @@
  * what would make FBXLoader use the DOM itself (fbxDomFree.ts).
  */
 import { LoadingManager, Texture, type AnimationClip, type Object3D } from 'three';
-import { FBXLoader } from 'three/examples/jsm/loaders/FBXLoader.js';
-import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { FBXLoader } from 'three/addons/loaders/FBXLoader.js';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { ImportError, checkBinaryFbx, sniffFormat, type FileKind } from './fbxCheck.ts';
 import { domFreeAsciiFbx, domFreeBinaryFbx } from './fbxDomFree.ts';
 

@@ -70,7 +70,7 @@ export function savgolFilter(
   x: Float64Array,
   frames: number,
   channels: number,
-  out = new Float64Array(x.length),
+  out: Float64Array = new Float64Array(x.length),
 ): Float64Array {
   const w = filter.window;
   const h = (w - 1) / 2;

@@ -85,7 +85,9 @@ export class GestureLayer {
   }
 
   /** The pose the character is shown in, as canonical local rotations [J * 4] (hips unfolded). */
-  shownPose(out = new Float64Array(this.binding.rig.joints.length * 4)): Float64Array {
+  shownPose(
+    out: Float64Array = new Float64Array(this.binding.rig.joints.length * 4),
+  ): Float64Array {
     return this.binding.read(out, this.agent.stance);
   }
 

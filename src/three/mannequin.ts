@@ -17,7 +17,7 @@ import {
   Vector3,
   type BufferGeometry,
 } from 'three';
-import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
+import { mergeGeometries } from 'three/addons/utils/BufferGeometryUtils.js';
 import type { Rig } from '../rig/rig.ts';
 
 const RADIUS: [RegExp, number][] = [

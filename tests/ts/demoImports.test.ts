@@ -1,7 +1,7 @@
 /**
  * The demo (web/) as one user of the package: every import of its modules that reaches src/ is
- * of an entry (src/index.ts, src/tools.ts, src/node.ts), and eslint.config.js fails a deep one,
- * static, re-exported or dynamic.
+ * of an entry (src/index.ts, src/tools.ts, src/node.ts, src/worker.ts), and eslint.config.js fails
+ * a deep one, static, re-exported or dynamic.
  */
 import { readFileSync, readdirSync } from 'node:fs';
 import { join, relative, resolve } from 'node:path';
@@ -9,7 +9,7 @@ import { ESLint } from 'eslint';
 import { describe, expect, it } from 'vitest';
 import { repoRoot } from '../support/helpers.ts';
 
-const ENTRY_FILES = ['src/index.ts', 'src/tools.ts', 'src/node.ts'];
+const ENTRY_FILES = ['src/index.ts', 'src/tools.ts', 'src/node.ts', 'src/worker.ts'];
 
 /** Every .ts file under web/, recursively. */
 function webModules(dir = join(repoRoot, 'web')): string[] {
@@ -31,7 +31,7 @@ function srcImports(file: string): string[] {
 }
 
 describe('web/ imports the package through its entries', () => {
-  it('reaches src/ only through src/index.ts, src/tools.ts and src/node.ts', () => {
+  it('reaches src/ only through src/index.ts, src/tools.ts, src/node.ts and src/worker.ts', () => {
     const files = webModules();
     expect(files.length).toBeGreaterThan(10);
     const all = files.flatMap((f) => srcImports(f).map((p) => `${relative(repoRoot, f)} -> ${p}`));

@@ -1,9 +1,10 @@
 /**
  * docs/embedding.md against the package's types, read by the TypeScript compiler: the page names
- * every export of src/index.ts ('rlanimate'), src/tools.ts ('rlanimate/tools') and src/node.ts
- * ('rlanimate/node'), its reference lists each under its entry, every call it shows (`name(` or
- * `x.name(`) is of an export or a member of one, and its complete example, and the README's
- * embedding snippet, type-check against the sources as an embedder's files importing 'rlanimate'.
+ * every export of src/index.ts ('rlanimate'), src/tools.ts ('rlanimate/tools'), src/node.ts
+ * ('rlanimate/node') and src/worker.ts ('rlanimate/worker'), its reference lists each under its
+ * entry, every call it shows (`name(` or `x.name(`) is of an export or a member of one, and its
+ * complete example, and the README's embedding snippet, type-check against the sources as an
+ * embedder's files importing 'rlanimate'.
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -16,6 +17,7 @@ const ENTRIES = {
   rlanimate: 'src/index.ts',
   'rlanimate/tools': 'src/tools.ts',
   'rlanimate/node': 'src/node.ts',
+  'rlanimate/worker': 'src/worker.ts',
 };
 /** Where the examples are compiled from, as if they were files of the repository (never written). */
 const EXAMPLE_PATH = join(repoRoot, 'tests/ts/embedding-example.ts');

@@ -1,9 +1,10 @@
 /**
  * The npm package as an application gets it: `npm pack` (of dist/lib, which scripts/test.sh
  * builds first), installed offline into an empty Vite project (vite, three, onnxruntime-web and
- * tsx linked from this repository's node_modules), built with Vite, and run in Node from there,
- * outside the repository: the default agent points, and the command line finds it. Then the
- * built modules' imports, and an embedding type-checked against the declarations.
+ * @types/three linked from this repository's node_modules; no tsx), built with Vite, and run in
+ * Node from there, outside the repository: the default agent points, the built command line
+ * finds it, and an embedding type-checks against the installed declarations with TypeScript 5.0
+ * and the repository's own. Then the built modules' imports.
  */
 import { spawnSync, type SpawnSyncReturns } from 'node:child_process';
 import {
@@ -40,7 +41,21 @@ const GUIDE_CLICKS: [number, number, number][] = [
   [-0.3, 1.7, 1.5],
 ];
 /** What the application installs beside the package, from this repository. */
-const LINKED = ['vite', 'three', 'onnxruntime-web', 'tsx'];
+const LINKED = ['vite', 'three', 'onnxruntime-web', '@types/three'];
+/** The packed package's most, gzipped: the default agent is 0.71 MB of it. */
+const MAX_PACKED_BYTES = 1e6;
+/**
+ * The files that do something on import (sideEffects): the worker's two modules, built and
+ * (for the repository's own demo build) their sources.
+ */
+const SIDE_EFFECTS = [
+  './dist/lib/modelsWorker.js',
+  './dist/lib/worker.js',
+  './src/worker.ts',
+  './src/agent/inferenceWorker.ts',
+];
+/** The oldest TypeScript the declarations are for, and this repository's own. */
+const TYPESCRIPTS = ['typescript-5.0', 'typescript'];
 
 interface Packed {
   filename: string;
@@ -81,10 +96,13 @@ describe('the packed package, installed into an empty Vite project', () => {
       ]),
     );
     expectOk(run('node', ['node_modules/vite/bin/vite.js', 'build', '--logLevel', 'warn']));
+    expectOk(
+      run('node', ['node_modules/vite/bin/vite.js', 'build', 'plain', '--logLevel', 'warn']),
+    );
   }, 240_000);
   afterAll(() => rmSync(work, { recursive: true, force: true }));
 
-  it('holds the library, the command line and the default agent (agent.json, step.onnx), and no demo build', () => {
+  it('holds the library, the built command line and the default agent (agent.json, step.onnx): no sources, source maps or demo build, at most 1 MB', () => {
     const files = packed.files.map((f) => f.path);
     console.log(
       `npm pack: ${(packed.size / 1e6).toFixed(2)} MB packed, ${(packed.unpackedSize / 1e6).toFixed(2)} MB unpacked, ${packed.entryCount} files`,
@@ -93,6 +111,9 @@ describe('the packed package, installed into an empty Vite project', () => {
       'dist/lib/rlanimate.js',
       'dist/lib/tools.js',
       'dist/lib/node.js',
+      'dist/lib/modelsWorker.js',
+      'dist/lib/worker.js',
+      'dist/lib/cli.js',
       'bin/rlanimate.mjs',
     ])
       expect(files).toContain(f);
@@ -100,9 +121,57 @@ describe('the packed package, installed into an empty Vite project', () => {
       'public/models/agent.json',
       'public/models/step.onnx',
     ]);
-    expect(files.filter((f) => f.startsWith('dist/web') || f.endsWith('.wasm'))).toEqual([]);
-    expect(packed.size).toBeLessThan(5e6);
+    expect(files.filter((f) => /^(src|web|dist\/web)\/|\.(ts|map|wasm)$/.test(f))).toEqual(
+      files.filter((f) => f.endsWith('.d.ts')),
+    );
+    expect(packed.size).toBeLessThanOrEqual(MAX_PACKED_BYTES);
   });
+
+  it("its package.json: the two peers and no dependency, sideEffects on the worker's modules alone, and every export with types, import and default", () => {
+    const meta = JSON.parse(readFileSync(join(app, 'node_modules/rlanimate/package.json'), 'utf8'));
+    expect(meta.dependencies ?? {}).toEqual({});
+    expect(Object.keys(meta.peerDependencies).sort()).toEqual(['onnxruntime-web', 'three']);
+    expect(meta.sideEffects).toEqual(SIDE_EFFECTS);
+    for (const f of SIDE_EFFECTS.filter((f) => f.startsWith('./dist/')))
+      expect(packed.files.map((p) => `./${p.path}`)).toContain(f);
+    const entries = Object.entries(meta.exports as Record<string, unknown>);
+    expect(entries.map(([k]) => k)).toEqual([
+      '.',
+      './node',
+      './tools',
+      './worker',
+      './rig/canonical-rig.json',
+      './package.json',
+    ]);
+    for (const [entry, target] of entries.filter(([, t]) => typeof t !== 'string')) {
+      const conditions = target as Record<string, string>;
+      expect(Object.keys(conditions), entry).toEqual(['types', 'import', 'default']);
+      for (const file of Object.values(conditions))
+        expect(existsSync(join(app, 'node_modules/rlanimate', file)), `${entry}: ${file}`).toBe(
+          true,
+        );
+    }
+  });
+
+  it("an application that never imports 'rlanimate/worker' has no worker in its build; one that does has the package's", () => {
+    const workers = (dir: string) =>
+      readdirSync(join(app, dir, 'assets')).filter((f) => /^worker-[\w-]+\.js$/.test(f));
+    expect(workers('plain/dist')).toEqual([]);
+    expect(workers('dist')).toHaveLength(1);
+  });
+
+  it("the embedding type-checks against the installed declarations with TypeScript 5.0 and the repository's own, skipLibCheck off", () => {
+    for (const typescript of TYPESCRIPTS) {
+      const tsc = join(repoRoot, 'node_modules', typescript, 'bin/tsc');
+      const version = run('node', [tsc, '--version']);
+      const r = run('node', [tsc, '-p', 'tsconfig.json']);
+      expect(r.stdout + r.stderr, version.stdout).toBe('');
+      expect(r.status).toBe(0);
+    }
+    expect(
+      run('node', [join(repoRoot, 'node_modules/typescript-5.0/bin/tsc'), '-v']).stdout,
+    ).toMatch(/^Version 5\.0\./);
+  }, 120_000);
 
   it("the application's Vite build carries agent.json, step.onnx and the plain wasm runtime", () => {
     const assets = readdirSync(join(app, 'dist/assets'));
@@ -255,6 +324,13 @@ describe('the packed package, installed into an empty Vite project', () => {
     expect(JSON.parse(meta.stdout)).toEqual(['rlanimate', 'function']);
   }, 60_000);
 
+  it('its command line runs from the build, without tsx', () => {
+    expect(existsSync(join(app, 'node_modules/tsx'))).toBe(false);
+    const help = run('npx', ['--no-install', 'rlanimate', '--help']);
+    expectOk(help);
+    expect(help.stdout).toMatch(/^usage:\n {2}rlanimate metrics /);
+  }, 60_000);
+
   it("runs generate and bench outside the repository, on the package's default agent", () => {
     const g = cli(
       'generate',
@@ -294,17 +370,35 @@ describe('the built modules (dist/lib)', () => {
     expect(code).not.toMatch(/["']node:/);
     expect(code).not.toMatch(/class Matrix4|InferenceSession\s*=/); // not bundled
     expect(code).not.toMatch(/@vite-ignore/); // the application's bundler copies the default agent
+    expect(code).not.toMatch(/new Worker\(/); // the worker is rlanimate/worker's alone
     const tools = withChunks('tools.js');
-    expect(tools).toMatch(/from "three\/examples\/jsm\/loaders\/FBXLoader\.js"/); // the importer's
+    expect(tools).toMatch(/from "three\/addons\/loaders\/FBXLoader\.js"/); // the importer's
     expect(tools).not.toMatch(/["']node:/);
     expect(tools).not.toMatch(/class Matrix4|InferenceSession\s*=/);
+    expect(withChunks('modelsWorker.js')).toMatch(
+      /new Worker\(new URL\("\.\/worker\.js", import\.meta\.url\)/,
+    );
   });
-  it('type-check an embedding against the declarations', () => {
-    const r = spawnSync('npx', ['tsc', '-p', 'tests/package/tsconfig.json'], {
-      cwd: repoRoot,
-      encoding: 'utf8',
-    });
-    expect(r.stdout + r.stderr).toBe('');
-    expect(r.status).toBe(0);
-  }, 60_000);
+  it("import three's public addons only, never its examples/jsm paths or its internal libs", () => {
+    const all = readdirSync(lib)
+      .filter((f) => f.endsWith('.js'))
+      .map((f) => readFileSync(join(lib, f), 'utf8'))
+      .join('\n');
+    const threeImports = [...all.matchAll(/from "(three\/[^"]+)"/g)].map((m) => m[1]);
+    expect(threeImports.length).toBeGreaterThan(0);
+    for (const path of threeImports) expect(path).toMatch(/^three\/addons\/(?!libs\/)/);
+    expect(all).not.toMatch(/examples\/jsm|libs\/fflate/);
+  });
+  it('declare no typed array with type arguments, which TypeScript before 5.7 does not take', () => {
+    const generic =
+      /\b(?:Float32|Float64|Int8|Int16|Int32|Uint8|Uint8Clamped|Uint16|Uint32|BigInt64|BigUint64)Array</;
+    const declarations = (dir: string): string[] =>
+      readdirSync(dir, { withFileTypes: true }).flatMap((e) =>
+        e.isDirectory() ? declarations(join(dir, e.name)) : [join(dir, e.name)],
+      );
+    const offending = declarations(join(lib, 'types')).filter((f) =>
+      generic.test(readFileSync(f, 'utf8')),
+    );
+    expect(offending).toEqual([]);
+  });
 });

@@ -12,6 +12,7 @@ import {
   urlReader,
   type ModelReader,
 } from '../../src/index.ts';
+import '../../src/worker.ts'; // worker: true
 
 const models = new URLSearchParams(location.search).get('models') ?? '../models/';
 const read = urlReader(models);

@@ -1,7 +1,8 @@
 // A page of an application that installed the package: the default agent takes 20 steps of a
 // point, and says how far it got (for the test that loads this build in Chromium); with
-// ?worker=1 its models run in the package's worker.
+// ?worker=1 its models run in the package's worker, which 'rlanimate/worker' brings.
 import { AgentPool, canonicalRig, defaultModels } from 'rlanimate';
+import 'rlanimate/worker';
 
 const worker = new globalThis.URLSearchParams(globalThis.location.search).get('worker') === '1';
 const pool = await AgentPool.load(defaultModels(), canonicalRig, { worker });

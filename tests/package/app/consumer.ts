@@ -1,7 +1,9 @@
-// Type-checked by tests/ts/package.test.ts against the built package (dist/lib), as an app would.
+// Type-checked by tests/ts/package.test.ts against the installed package's declarations, as an
+// application would, with TypeScript 5.0 and the repository's own.
 import { AgentPool, MixamoBinding, canonicalRig, defaultModels, type GestureEnd } from 'rlanimate';
 import { fingerErrorDeg, type PositionSequence, type TipSequence } from 'rlanimate/tools';
 import { Scene } from 'three';
+import 'rlanimate/worker';
 
 export async function embed(scene: Scene): Promise<(dt: number) => Promise<void>> {
   const pool = await AgentPool.load(defaultModels(), canonicalRig, { aimCorrection: true });
