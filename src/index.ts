@@ -14,13 +14,13 @@ export {
   type PoolOptions,
   type WaveOptions,
 } from './agent/pool.ts';
+export { BODY_RADIUS_M, TURN_THRESHOLD_DEG, toHeadingFrame } from './agent/turning.ts';
 export {
-  BODY_RADIUS_M,
-  TURN_EASE_S,
-  TURN_RATE_DEG_S,
-  TURN_THRESHOLD_DEG,
-  toHeadingFrame,
-} from './agent/turning.ts';
+  TURN_LEAD_S,
+  TURN_MAX_LEAD_DEG,
+  TURN_OVERLAP_S,
+  TURN_SETTLE_S,
+} from './agent/turnMotion.ts';
 export { HOLD_PHASE, MAX_HOLD_S, type Hold } from './agent/hold.ts';
 export type { PointTarget } from './agent/pointTarget.ts';
 export { HEAD_PITCH_LIMIT_DEG, HEAD_YAW_LIMIT_DEG } from './agent/headTurn.ts';

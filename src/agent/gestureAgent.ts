@@ -13,7 +13,8 @@ import {
   type Arm,
   type Gesture,
 } from '../rig/objective.ts';
-import { blendPoses } from '../rig/pose.ts';
+import { applyFraction, blendPoses } from '../rig/pose.ts';
+import { inv, mul } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
 import type { ConditionLayout } from './condition.ts';
 import { holdStep, holdSteps, type Hold } from './hold.ts';
@@ -22,7 +23,15 @@ import { TargetReader, checkTarget, isMovingTarget, type PointTarget } from './p
 import { shown } from './shown.ts';
 import { checkStartPose, startAction } from './startPose.ts';
 import type { StyleTable } from './styles.ts';
-import { Turn, toHeadingFrame, turnFor } from './turning.ts';
+import { TurnMotion, rigTurns } from './turnMotion.ts';
+import { toHeadingFrame, turnFor } from './turning.ts';
+
+/** Steps over which a gesture that interrupts another relaxes from the pose it finds, while it turns. */
+const RELAX_FRAMES = 15;
+/** Steps over which the models' first poses are blended in from the pose shown before them, after a turn or an interruption. */
+const START_FRAMES = 8;
+const _q = new Float64Array(4);
+const smoothstep = (x: number) => (x <= 0 ? 0 : x >= 1 ? 1 : x * x * (3 - 2 * x));
 
 interface GestureOptions {
   frames?: number;
@@ -130,7 +139,10 @@ export interface ActiveGesture extends Pending {
   held: number;
   /** Why the moving target stopped being followed, or null. */
   error: Error | null;
-  /** Steps of the turn before the gesture (0 where none), and those taken. */
+  /**
+   * Steps of the turn before the gesture (0 where none; its last steps overlap the gesture's
+   * first), and those taken.
+   */
   turnFrames: number;
   turned: number;
 }
@@ -155,8 +167,26 @@ export class GestureAgent {
   heading = 0;
   /** What a binding shows: `heading` between the last two steps, as displayPose. */
   displayHeading = 0;
+  /**
+   * How much of the legs' pose is the turn's (0 to 1), for a layer over an idle to show the
+   * steps by (three/gestureLayer.ts); 0 where the character is not turning.
+   */
+  legWeight = 0;
   private previousHeading = 0;
-  private turn: Turn | null = null;
+  private turn: TurnMotion | null = null;
+  /** The joints a turn or a blend may change: the moving joints and the legs. */
+  private readonly turnJoints: Int32Array;
+  /**
+   * A blend from a pose shown before: that pose until its first step, then each joint's offset
+   * from the pose that step reached, laid over the poses after it and dying away; its length in
+   * steps and the steps it has left.
+   */
+  private readonly fadeFrom: Float64Array;
+  private fadeFresh = false;
+  private fadeFrames = 0;
+  private fadeLeft = 0;
+  /** The models' first step is to be blended in (after a turn, or where the gesture interrupted one). */
+  private blendStart = false;
   private readonly previousPose: Float64Array;
   private readonly start = new Float32Array(ACTION_SIZE);
   /** The active gesture has not been stepped yet: its start and condition are still to be taken. */
@@ -181,6 +211,9 @@ export class GestureAgent {
     this.displayPose = Float64Array.from(restPose);
     this.condition = new Float32Array(host.conditionLayout.size);
     describeLocalPose(host.rig, this.pose, this.description);
+    const joints = new Set([...host.movingJoints, ...rigTurns(host.rig).legs]);
+    this.turnJoints = Int32Array.from([...joints].sort((a, b) => a - b));
+    this.fadeFrom = Float64Array.from(restPose);
   }
 
   /**
@@ -198,7 +231,7 @@ export class GestureAgent {
     // A queued point starts where the gestures before it leave the character facing.
     const from = queue && this.active ? this.plannedHeading() : this.heading;
     const here = toHeadingFrame(t, from);
-    const turn = options.turn === true ? turnFor(this.host.rig, here) : 0;
+    const turn = options.turn === true ? turnFor(here) : 0;
     const heading = from + turn;
     const arm = options.arm ?? (turn > 0 ? 'left' : turn < 0 ? 'right' : undefined);
     const target = turn === 0 ? here : toHeadingFrame(t, heading);
@@ -247,6 +280,8 @@ export class GestureAgent {
     if (this.active) this.emit(this.active, true);
     this.active = null;
     this.turn = null;
+    this.legWeight = 0;
+    this.fadeLeft = 0;
     this.queue = [];
   }
 
@@ -292,12 +327,18 @@ export class GestureAgent {
       this.queue.push(pending);
       return gesture;
     }
+    const interrupted = this.active !== null || this.turn !== null;
     if (this.active) this.emit(this.active, true);
-    this.activate(pending);
+    this.activate(pending, interrupted);
     return gesture;
   }
 
-  private activate(p: Pending): void {
+  private activate(p: Pending, interrupted = false): void {
+    // What the character shows now, before a start pose replaces it: an interrupted gesture
+    // relaxes from it.
+    if (interrupted) this.beginFade(RELAX_FRAMES, this.pose);
+    else this.fadeLeft = 0;
+    this.blendStart = interrupted;
     if (p.startPose) {
       this.stance.set(p.startPose);
       this.pose.set(p.startPose);
@@ -305,11 +346,18 @@ export class GestureAgent {
       this.displayPose.set(p.startPose);
       describeLocalPose(this.host.rig, this.pose, this.description);
     }
-    // Turns from wherever the character faces now: an interrupted turn is taken up from there.
+    // Turns from wherever the character faces now, at the rate it turns: an interrupted turn is
+    // taken up from there, and one that no longer needs to turn comes to rest.
+    const rate = this.turn ? this.heading - this.previousHeading : 0;
+    const to = p.heading ?? this.heading;
     this.turn =
-      p.heading === null || p.heading === this.heading
+      to === this.heading && rate === 0
         ? null
-        : new Turn(this.heading, p.heading, this.host.rig.fps);
+        : new TurnMotion(this.host.rig, this.heading, to, rate, this.turn !== null, p.frames);
+    if (this.turn && this.turn.frames === 0) this.turn = null;
+    // The models' first pose may be far from the pose a turn leaves (the stance with the turn's
+    // layer): blended in, as after an interruption.
+    if (this.turn && this.turn.overlapFrom > 0) this.blendStart = true;
     this.active = {
       ...p,
       t: 0,
@@ -338,11 +386,62 @@ export class GestureAgent {
    */
   turnStep(): boolean {
     const a = this.active;
-    if (!a || !this.turn || a.turned >= a.turnFrames) return false;
+    const m = this.turn;
+    if (!a || !m || a.turned >= a.turnFrames) return false;
     a.turned += 1;
-    this.heading = this.turn.at(a.turned);
-    if (a.turned >= a.turnFrames) this.turn = null;
+    this.heading = m.heading(a.turned);
+    this.legWeight = m.legWeight(a.turned);
+    if (a.turned > m.overlapFrom) {
+      // The models step; finishStep lays the turn over them (its last step lays nothing).
+      if (a.turned >= a.turnFrames) this.endTurn();
+      return false;
+    }
+    // Turning alone: the stance with the turn laid over it, relaxed into from what was shown.
+    this.pose.set(this.stance);
+    m.layer(this.pose, a.turned);
+    this.fade();
+    describeLocalPose(this.host.rig, this.pose, this.description);
+    if (a.turned >= a.turnFrames) this.endTurn();
     return true;
+  }
+
+  private endTurn(): void {
+    this.turn = null;
+    this.legWeight = 0;
+  }
+
+  /** A blend from `from` over the next `frames` steps. */
+  private beginFade(frames: number, from: Float64Array): void {
+    this.fadeFrom.set(from);
+    this.fadeFresh = true;
+    this.fadeFrames = this.fadeLeft = frames;
+  }
+
+  /**
+   * One step of the blend, if one runs: the offset from the pose the blend started from, a
+   * share of it that falls smoothly to none, laid over the pose. The pose keeps its own motion
+   * and only the jump to it is spread out.
+   */
+  private fade(): void {
+    if (this.fadeLeft <= 0) return;
+    const joints = this.turnJoints,
+      pose = this.pose,
+      d = this.fadeFrom;
+    if (this.fadeFresh) {
+      this.fadeFresh = false;
+      for (let i = 0; i < joints.length; i++) {
+        const o = joints[i] * 4;
+        inv(_q, 0, pose, o);
+        mul(d, o, _q, 0, d, o);
+      }
+    }
+    const k = this.fadeFrames - this.fadeLeft + 1;
+    this.fadeLeft -= 1;
+    const w = 1 - smoothstep(k / (this.fadeFrames + 1));
+    for (let i = 0; i < joints.length; i++) {
+      const o = joints[i] * 4;
+      applyFraction(pose, o, pose, o, d, o, w);
+    }
   }
 
   /**
@@ -355,7 +454,14 @@ export class GestureAgent {
     const a = this.active;
     if (!a || !this.fresh) return null;
     this.fresh = false;
-    startAction(this.host.codec, a.startPose ?? this.pose, this.start);
+    // After turning alone the pose carries the turn's layer: the models start from the stance
+    // under it (and the first poses are blended in from what was shown).
+    const turnedAlone = this.turn !== null && this.turn.overlapFrom > 0;
+    startAction(
+      this.host.codec,
+      a.startPose ?? (turnedAlone ? this.stance : this.pose),
+      this.start,
+    );
     this.host.conditionLayout.write(this.condition, a.style, this.start, a.cues);
     return this.start;
   }
@@ -393,8 +499,7 @@ export class GestureAgent {
     this.displayHeading = this.previousHeading + (this.heading - this.previousHeading) * f;
     if (fraction >= 1) this.displayPose.set(this.pose);
     else if (fraction <= 0) this.displayPose.set(this.previousPose);
-    else
-      blendPoses(this.previousPose, this.pose, fraction, this.displayPose, this.host.movingJoints);
+    else blendPoses(this.previousPose, this.pose, fraction, this.displayPose, this.turnJoints);
   }
 
   /**
@@ -432,12 +537,29 @@ export class GestureAgent {
    */
   finishStep(): void {
     const a = this.active;
-    if (!a || a.held === 0 || !this.holdPose || a.gesture.type !== 'point' || !this.takesStep)
-      return;
+    if (!a || !this.takesStep) return;
+    this.turnLayer(a);
+    if (a.held === 0 || !this.holdPose || a.gesture.type !== 'point') return;
     const g = a.gesture;
     const k = a.t - a.holdAt;
     const fps = this.host.rig.fps;
     this.holdPose.release(this.pose, this.description, g.arm, g.target, k, fps, a.t / a.frames);
+  }
+
+  /**
+   * After the models' step: the turn laid over their pose while it still turns, and the first
+   * poses after a turn or an interruption blended in from the pose shown before them.
+   */
+  private turnLayer(a: ActiveGesture): void {
+    if (a.t === 1 && this.blendStart) {
+      this.blendStart = false;
+      this.beginFade(START_FRAMES, this.previousPose);
+    }
+    const m = this.turn;
+    if (!m && this.fadeLeft <= 0) return;
+    if (m) m.layer(this.pose, a.turned);
+    this.fade();
+    describeLocalPose(this.host.rig, this.pose, this.description);
   }
 
   /**

@@ -10,6 +10,7 @@ import { importCommand, importUsage } from './importCommand.ts';
 import { metricsCommand, metricsUsage } from './metricsCommand.ts';
 import { probeCommand, probeUsage } from './probeCommand.ts';
 import { isCommandResult, type CommandResult } from './result.ts';
+import { turnsCommand, turnsUsage } from './turnsCommand.ts';
 
 const commands: Record<
   string,
@@ -24,6 +25,7 @@ const commands: Record<
   generate: generateCommand,
   import: importCommand,
   fuzz: fuzzCommand,
+  turns: turnsCommand,
 };
 
 /** Each command's usage, as `--help` prints it (docs/contract.md, "Command line", lists them). */
@@ -37,6 +39,7 @@ export const usages: Record<string, string> = {
   generate: generateUsage,
   import: importUsage,
   fuzz: fuzzUsage,
+  turns: turnsUsage,
 };
 
 const usage = [

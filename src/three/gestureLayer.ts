@@ -10,7 +10,8 @@
  *
  * The agent's poses have the hips folded into the spine and legs (docs/contract.md, "Clips"):
  * the clip's pose is folded the same way, blended, and unfolded under the clip's own hips, so the
- * legs and hips keep playing the clip while the upper body follows the agent.
+ * legs and hips keep playing the clip while the upper body follows the agent; while the agent
+ * turns, the legs step as its turn has them (agent.legWeight) and are handed back to the clip.
  *
  * With `fingerAim`, a point is finished on the character's own finger (three/fingerAim.ts): the
  * agent's aim correction aims the canonical rig's finger, which a character of other proportions
@@ -18,6 +19,7 @@
  */
 import type { AnimationMixer, Quaternion } from 'three';
 import type { GestureAgent, PointOptions, WaveOptions } from '../agent/pool.ts';
+import { rigTurns } from '../agent/turnMotion.ts';
 import type { Gesture } from '../rig/objective.ts';
 import { blendPoses, foldHips } from '../rig/pose.ts';
 import { inv, mul } from '../rig/quat.ts';
@@ -55,6 +57,7 @@ export class GestureLayer {
   private readonly rootChildren: number[];
   private readonly hips = new Float64Array(4);
   private readonly fingerAim: FingerAim | null;
+  private readonly legJoints: Int32Array;
 
   constructor(
     readonly binding: MixamoBinding,
@@ -77,6 +80,7 @@ export class GestureLayer {
     this.root = rig.parents.indexOf(-1);
     this.rootChildren = [...rig.parents.keys()].filter((j) => rig.parents[j] === this.root);
     this.fingerAim = options.fingerAim ? new FingerAim(binding, options.fingerAim) : null;
+    this.legJoints = rigTurns(rig).legs;
   }
 
   /** How much of the shown pose is the agent's, 0 (the clip alone) to 1. */
@@ -125,6 +129,9 @@ export class GestureLayer {
     for (let c = 0; c < 4; c++) this.hips[c] = this.clip[this.root * 4 + c];
     foldHips(rig, this.clip, this.shown);
     blendPoses(this.shown, this.agent.displayPose, w, this.shown, this.agent.movingJoints);
+    // While the agent turns, its feet step: the legs are the turn's by its weight.
+    const legs = this.agent.legWeight;
+    if (legs > 0) blendPoses(this.shown, this.agent.displayPose, legs, this.shown, this.legJoints);
     // Unfold under the clip's hips: child = hips^-1 * folded child.
     inv(this.hips, 0, this.hips, 0);
     for (const c of this.rootChildren) mul(this.shown, c * 4, this.hips, 0, this.shown, c * 4);
@@ -150,9 +157,11 @@ export class GestureLayer {
       );
       return;
     }
-    const advanced = a === this.followed ? a.t - this.followedSteps : a.t;
+    // A turn's steps count: the upper body leads the turn before the gesture's own steps.
+    const steps = a.t + a.turned;
+    const advanced = a === this.followed ? steps - this.followedSteps : steps;
     this.followed = a;
-    this.followedSteps = a.t;
+    this.followedSteps = steps;
     const left = Math.max(0, (a.frames - a.t) / blendSteps);
     this.ramp = Math.min(1, left, this.ramp + Math.max(0, advanced) / blendSteps);
   }

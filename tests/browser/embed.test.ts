@@ -87,14 +87,19 @@ describeNeeding(browserMissing(), 'the embedding page', () => {
     const spot: P3 = [0.3, 0, -1.5];
     const shown = await clickAt(spot);
     expect(shown.marker).not.toBeNull();
-    // Once the turn is done and the point three steps in (so that the heading drawn has caught up
-    // with the agent's however slowly frames come), the character faces the spot.
+    // Once the turn is done (the point's first steps overlap its end) and the heading drawn has
+    // caught up with the agent's, and a frame has drawn it, the character faces the spot.
     await page.waitForFunction(
-      () => ((window as any).rlanimateEmbed.agent.active?.t ?? 3) >= 3,
-      null,
-      {
-        timeout: 10_000,
+      () => {
+        const { agent } = (window as any).rlanimateEmbed;
+        const a = agent.active;
+        return (!a || a.turned >= a.turnFrames) && agent.displayHeading === agent.heading;
       },
+      null,
+      { timeout: 10_000 },
+    );
+    await page.evaluate(
+      () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))),
     );
     const faced = await page.evaluate(() => {
       const { binding } = (window as any).rlanimateEmbed;

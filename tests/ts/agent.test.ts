@@ -158,7 +158,8 @@ describe('where a gesture starts', () => {
 
   it('a gesture starts from the current pose with the recurrent state reset', async () => {
     // One agent waves after 9 steps of pointing; another, fresh, waves from the pose the first
-    // reached: with the state reset, their first actions are the same.
+    // reached: with the state reset, their actions are the same. The interrupting wave's first
+    // poses are blended in from the pose it found (over 8 steps); after them the poses agree.
     const a = await load();
     a.agents[0].point({ target: [0.6, 0.5, 1.8], frames: 20 });
     for (let t = 0; t < 9; t++) await a.step();
@@ -171,9 +172,14 @@ describe('where a gesture starts', () => {
     await b.step();
     const start = a.conditionLayout.start(a.agents[0].condition);
     expect(maxDiff(start, clamp01(encodePose(a.codec, reached)))).toBeLessThan(1e-6);
-    expect(
-      maxDiff(encodePose(a.codec, a.agents[0].pose), encodePose(b.codec, b.agents[0].pose)),
-    ).toBeLessThan(1e-6);
+    const shown = (p: Float64Array) => encodePose(a.codec, p);
+    const fromReached = maxDiff(shown(a.agents[0].pose), shown(reached));
+    expect(fromReached).toBeLessThan(maxDiff(shown(b.agents[0].pose), shown(reached)) + 1e-9);
+    for (let t = 0; t < 8; t++) {
+      await a.step();
+      await b.step();
+    }
+    expect(maxDiff(shown(a.agents[0].pose), shown(b.agents[0].pose))).toBeLessThan(1e-6);
     // The pointing moved the body: the two waves start away from the rest pose.
     expect(maxDiff(reached, rig.neutral)).toBeGreaterThan(1e-3);
   });
