@@ -289,6 +289,11 @@ export class GestureAgent {
     return this.active !== null;
   }
 
+  /** Whether the character is turning (the active point's turn, or a turn's rate dying away). */
+  get turning(): boolean {
+    return this.turn !== null;
+  }
+
   get rig(): Rig {
     return this.host.rig;
   }

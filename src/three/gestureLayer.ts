@@ -170,7 +170,10 @@ export class GestureLayer {
     options: T,
     queue: boolean,
   ): T {
-    if (options.startPose !== undefined || (queue && this.agent.busy)) return options;
+    // A turning agent goes on from its own pose: what is shown is it, its legs and lean the
+    // turn's, not a stance to keep.
+    if (options.startPose !== undefined || (queue && this.agent.busy) || this.agent.turning)
+      return options;
     return { ...options, startPose: this.shownPose() };
   }
 }

@@ -206,6 +206,28 @@ describe('GestureLayer', () => {
     expect(worstAngleDeg(now, stance, [rig.index('Hips')])).toBeGreaterThan(0.1);
   });
 
+  it('shows the legs stepping while the agent turns, and a click during the turn keeps the stance', async () => {
+    const { agent, layer, shown, idleAlone, frame } = await setUp();
+    layer.point({ target: [2, 0.3, 0.1], frames: 40, turn: true });
+    const kept = Float64Array.from(agent.stance);
+    const knee = [rig.index('LeftLeg'), rig.index('RightLeg')];
+    let stepped = 0;
+    for (let k = 0; k < 50; k++) {
+      await frame();
+      stepped = Math.max(stepped, worstAngleDeg(shown(), idleAlone(), knee));
+    }
+    expect(agent.turning).toBe(true);
+    expect(agent.legWeight).toBeGreaterThan(0);
+    expect(stepped).toBeGreaterThan(5); // the knees bend as the turn's, not the idle's
+    layer.point({ target: [-2, 0.3, -0.5], frames: 40, turn: true });
+    expect(worstAngleDeg(agent.stance, kept)).toBeLessThan(1e-3);
+    while (agent.busy) await frame();
+    for (let k = 0; k < 30; k++) await frame();
+    expect(agent.legWeight).toBe(0);
+    const legs = ['LeftUpLeg', 'LeftLeg', 'RightLeg'].map((n) => rig.index(n));
+    expect(worstAngleDeg(shown(), idleAlone(), legs)).toBeLessThan(1e-3); // handed back to the idle
+  });
+
   it('poses the character in the clip as it is made, so a gesture begun at once starts from the clip', async () => {
     const pool = await loadTiny();
     const m = createMannequin(rig); // in its bind pose, the T
