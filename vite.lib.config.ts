@@ -5,6 +5,8 @@
  * sources for them to show. Types: tsconfig.lib.json.
  * Run: npm run build:lib (both builds: the library, then its worker)
  */
+import { readFileSync, readdirSync } from 'node:fs';
+import { join } from 'node:path';
 import { defineConfig, type Plugin } from 'vite';
 
 /**
@@ -50,6 +52,32 @@ const shipWorker: Plugin = {
   },
 };
 
+/**
+ * The licences of the packages a build bundles (fflate's inflate, for the FBX check), which their
+ * terms ask to travel with the code: one text file beside the modules, `file`.
+ */
+function bundledLicences(file: string): Plugin {
+  return {
+    name: 'rlanimate:bundled-licences',
+    generateBundle() {
+      const roots = new Set<string>();
+      for (const id of this.getModuleIds()) {
+        const m = /^(.*[/\\]node_modules[/\\](?:@[^/\\]+[/\\])?[^/\\]+)[/\\]/.exec(id);
+        if (m) roots.add(m[1]);
+      }
+      if (roots.size === 0) return;
+      const texts = [...roots].sort().map((root) => {
+        const pkg = JSON.parse(readFileSync(join(root, 'package.json'), 'utf8'));
+        const licence = readdirSync(root).find((f) => /^licen[cs]e/i.test(f));
+        if (!licence) this.error(`${pkg.name} is bundled and has no licence file to ship`);
+        const text = readFileSync(join(root, licence), 'utf8').trim();
+        return `${pkg.name} ${pkg.version} (${pkg.license})\n\n${text}\n`;
+      });
+      this.emitFile({ type: 'asset', fileName: file, source: texts.join('\n---\n\n') });
+    },
+  };
+}
+
 const ENTRIES: Record<string, string> = {
   rlanimate: 'src/index.ts',
   tools: 'src/tools.ts',
@@ -62,7 +90,13 @@ const WORKER_ENTRY: Record<string, string> = { worker: 'src/agent/inferenceWorke
 
 export default defineConfig(({ mode }) => ({
   publicDir: false,
-  plugins: [unmarkModelUrls, shipWorker],
+  plugins: [
+    unmarkModelUrls,
+    shipWorker,
+    bundledLicences(
+      mode === 'worker' ? 'THIRD-PARTY-LICENSES.worker.txt' : 'THIRD-PARTY-LICENSES.txt',
+    ),
+  ],
   build: {
     outDir: 'dist/lib',
     emptyOutDir: false, // the types are written beside it

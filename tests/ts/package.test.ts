@@ -125,6 +125,12 @@ describe('the packed package, installed into an empty Vite project', () => {
       files.filter((f) => f.endsWith('.d.ts')),
     );
     expect(packed.size).toBeLessThanOrEqual(MAX_PACKED_BYTES);
+    // What the build bundles (fflate's inflate) ships with its licence.
+    const licences = readFileSync(
+      join(app, 'node_modules/rlanimate/dist/lib/THIRD-PARTY-LICENSES.txt'),
+      'utf8',
+    );
+    expect(licences).toMatch(/^fflate [\d.]+ \(MIT\)\n\nMIT License\n/);
   });
 
   it("its package.json: the two peers and no dependency, sideEffects on the worker's modules alone, and every export with types, import and default", () => {
