@@ -44,8 +44,13 @@ export class BatchRows {
 
   /** Agent i's part `name` (a view: writing it writes the row). */
   row(name: string, i: number): Float32Array {
+    return this.part(name)[i];
+  }
+
+  /** Every row's part `name`, by row (the views themselves: look them up once, not per step). */
+  part(name: string): readonly Float32Array[] {
     const v = this.views.get(name);
     if (!v) throw new Error(`no part '${name}' in rows of [${this.layout.map((p) => p.name)}]`);
-    return v[i];
+    return v;
   }
 }

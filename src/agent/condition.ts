@@ -37,6 +37,11 @@ export class ConditionLayout {
     for (let k = 0; k < CUE_SIZE; k++) out[this.at.cues + k] = cues[k];
   }
 
+  /** Where the start action begins inside a condition row. */
+  get startOffset(): number {
+    return this.at.start;
+  }
+
   /** The start action inside a condition row (a view). */
   start(condition: Float32Array): Float32Array {
     return condition.subarray(this.at.start, this.at.start + ACTION_SIZE);

@@ -5,6 +5,7 @@
  * height), within GAZE_LIMIT_DEG of the head's own direction, weighted like the hand shape.
  */
 import type { PoseBuffers } from '../rig/fk.ts';
+import { hypot3 } from '../rig/hypot.ts';
 import { inv, mulVec, type Vec } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
 import { blendPoses } from '../rig/pose.ts';
@@ -39,7 +40,8 @@ export class GazeLayer {
    */
   apply(pose: Vec, fk: PoseBuffers, target: ArrayLike<number> | null, weight: number): void {
     if (weight <= 0) return;
-    for (const eye of this.eyes) {
+    for (let e = 0; e < this.eyes.length; e++) {
+      const eye = this.eyes[e];
       const o = eye.joint * 3;
       const p = fk.positions;
       if (target) for (let c = 0; c < 3; c++) this.look[c] = target[c] - p[o + c];
@@ -50,7 +52,7 @@ export class GazeLayer {
       // Into the parent's (the head's) frame, where the eye's local rotation lives.
       inv(this.q, 0, fk.rotations, eye.parent * 4);
       mulVec(this.v, 0, this.q, 0, this.look, 0);
-      const n = Math.hypot(this.v[0], this.v[1], this.v[2]);
+      const n = hypot3(this.v[0], this.v[1], this.v[2]);
       if (n < 1e-6) continue;
       // The shortest arc from the eye's forward axis a to the look direction d, capped.
       const a = eye.axis;
@@ -60,7 +62,7 @@ export class GazeLayer {
       const x = a[1] * d2 - a[2] * d1,
         y = a[2] * d0 - a[0] * d2,
         z = a[0] * d1 - a[1] * d0;
-      const s = Math.hypot(x, y, z);
+      const s = hypot3(x, y, z);
       const angle = Math.min(
         Math.atan2(s, a[0] * d0 + a[1] * d1 + a[2] * d2),
         (GAZE_LIMIT_DEG * Math.PI) / 180,

@@ -8,6 +8,7 @@
  * through its hold, back to the models' own head by its end. Allocates nothing.
  */
 import type { PoseBuffers } from '../rig/fk.ts';
+import { hypot2, hypot3 } from '../rig/hypot.ts';
 import { fromAngleAxis, inv, mul, mulVec, type Vec } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
 
@@ -55,14 +56,15 @@ export class HeadTurn {
     let dx = target[0],
       dy = target[1],
       dz = target[2];
-    for (const j of this.eyes) {
+    for (let e = 0; e < this.eyes.length; e++) {
+      const j = this.eyes[e];
       dx -= p[j * 3] / this.eyes.length;
       dy -= p[j * 3 + 1] / this.eyes.length;
       dz -= p[j * 3 + 2] / this.eyes.length;
     }
     // The direction to face: the target's, within the limits.
     const yaw = Math.min(YAW, Math.max(-YAW, Math.atan2(dx, dz)));
-    const pitch = Math.min(PITCH, Math.max(-PITCH, Math.atan2(dy, Math.hypot(dx, dz))));
+    const pitch = Math.min(PITCH, Math.max(-PITCH, Math.atan2(dy, hypot2(dx, dz))));
     const gx = Math.sin(yaw) * Math.cos(pitch),
       gy = Math.sin(pitch),
       gz = Math.cos(yaw) * Math.cos(pitch);
@@ -73,7 +75,7 @@ export class HeadTurn {
     a[0] = f[1] * gz - f[2] * gy;
     a[1] = f[2] * gx - f[0] * gz;
     a[2] = f[0] * gy - f[1] * gx;
-    const s = Math.hypot(a[0], a[1], a[2]);
+    const s = hypot3(a[0], a[1], a[2]);
     if (s < 1e-9) return;
     const angle = Math.atan2(s, f[0] * gx + f[1] * gy + f[2] * gz) * weight;
     for (let c = 0; c < 3; c++) a[c] /= s;

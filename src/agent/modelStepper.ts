@@ -2,7 +2,8 @@
  * The stepping of the models for a batch of rows, one per agent or request: every row's inputs
  * and recurrent state live in the fused step model's packed `state` rows (agent.json gives the
  * layout), and one step is one onnxruntime call for the whole batch, or the three files in turn
- * (`fused: false`). Views into the rows are made once, so a step allocates nothing of its own.
+ * (`fused: false`). Views into the rows are made once, so a step allocates nothing of its own
+ * (onnxruntime-web makes each call's output tensor: a pre-allocated one is not written to).
  *
  * Per row and step t: the caller writes the objective o_t, the condition c and the noise; run()
  * computes (h, g, z)_t and the Beta's (alpha, beta); carry() then makes the row's outputs and
@@ -32,10 +33,19 @@ export class ModelStepper {
   readonly feedsDescription: boolean;
   /** Every row's inputs: the fused step model's packed `state` rows. */
   private readonly state: BatchRows;
-  private readonly stateTensor: ort.Tensor;
   private readonly stepFeeds: Record<string, ort.Tensor>;
   /** What the latest run returned, as `next` rows. */
   private readonly next: BatchRows;
+  /** Each part's views by row, looked up once. */
+  private readonly objectives: readonly Float32Array[];
+  private readonly conditions: readonly Float32Array[];
+  private readonly noises: readonly Float32Array[];
+  private readonly alphas: readonly Float32Array[];
+  private readonly betas: readonly Float32Array[];
+  private readonly actionsPrev: readonly Float32Array[];
+  private readonly descriptions: readonly Float32Array[] | null;
+  /** RECURRENT's pairs as views: [outputs by row, inputs by row]. */
+  private readonly recurrent: (readonly [readonly Float32Array[], readonly Float32Array[]])[];
   /** The three models' inputs, one tensor per name, or null where the fused step model runs. */
   private readonly threeFeeds: Record<string, ort.Tensor> | null;
   private readonly portrayalFeeds: Record<string, ort.Tensor> | null;
@@ -64,9 +74,20 @@ export class ModelStepper {
       );
     const layout = useStep ? m.models.step!.layout : stepParts(m);
     this.state = new BatchRows(rows, layout.state);
-    this.stateTensor = new ort.Tensor('float32', this.state.data, [rows, this.state.width]);
-    this.stepFeeds = { state: this.stateTensor };
+    this.stepFeeds = {
+      state: new ort.Tensor('float32', this.state.data, [rows, this.state.width]),
+    };
     this.next = new BatchRows(rows, layout.next);
+    this.objectives = this.state.part('objective');
+    this.conditions = this.state.part('condition');
+    this.noises = this.state.part('noise');
+    this.alphas = this.next.part('alpha');
+    this.betas = this.next.part('beta');
+    this.actionsPrev = this.state.part('action_prev');
+    this.descriptions = this.feedsDescription ? this.state.part('description') : null;
+    this.recurrent = RECURRENT.map(
+      ([out, prev]) => [this.next.part(out), this.state.part(prev)] as const,
+    );
     const tensor = (size: number) =>
       new ort.Tensor('float32', new Float32Array(rows * size), [rows, size]);
     this.threeFeeds = useStep
@@ -92,48 +113,55 @@ export class ModelStepper {
 
   /** Row i's objective o_t [OBJECTIVE_SIZE] (a view: write it before run()). */
   objective(i: number): Float32Array {
-    return this.state.row('objective', i);
+    return this.objectives[i];
   }
 
   /** Row i's condition c [C] (a view). */
   conditionRow(i: number): Float32Array {
-    return this.state.row('condition', i);
+    return this.conditions[i];
   }
 
   /** Row i's noise [Z] (a view; zero gives the deterministic portrayal). */
   noise(i: number): Float32Array {
-    return this.state.row('noise', i);
+    return this.noises[i];
   }
 
   /** After run(): row i's Beta parameters [ACTION_SIZE] each (views). */
   alpha(i: number): Float32Array {
-    return this.next.row('alpha', i);
+    return this.alphas[i];
   }
 
   beta(i: number): Float32Array {
-    return this.next.row('beta', i);
+    return this.betas[i];
   }
 
-  /** Row i at the start of a gesture: h, g, z zero and a_{-1} the start action [ACTION_SIZE]. */
-  reset(i: number, start: Vec): void {
-    for (const [, prev] of RECURRENT) this.state.row(prev, i).fill(0);
-    this.setAction(i, start);
+  /**
+   * Row i at the start of a gesture: h, g, z zero and a_{-1} the start action (ACTION_SIZE
+   * numbers of `start` from `at`).
+   */
+  reset(i: number, start: Vec, at = 0): void {
+    for (let r = 0; r < this.recurrent.length; r++) this.recurrent[r][1][i].fill(0);
+    this.setAction(i, start, at);
   }
 
   /** After run(): row i's outputs and its action a_t [ACTION_SIZE] become its inputs for the next step. */
   carry(i: number, action: Vec): void {
-    for (const [out, prev] of RECURRENT) this.state.row(prev, i).set(this.next.row(out, i));
-    this.setAction(i, action);
+    for (let r = 0; r < this.recurrent.length; r++) {
+      const [out, prev] = this.recurrent[r];
+      prev[i].set(out[i]);
+    }
+    this.setAction(i, action, 0);
   }
 
-  private setAction(i: number, action: Vec): void {
-    const prev = this.state.row('action_prev', i);
-    for (let k = 0; k < ACTION_SIZE; k++) prev[k] = action[k];
-    if (!this.feedsDescription) return;
+  private setAction(i: number, action: Vec, at: number): void {
+    const prev = this.actionsPrev[i];
+    for (let k = 0; k < ACTION_SIZE; k++) prev[k] = action[at + k];
+    if (!this.descriptions) return;
     // The real description d' of the action's pose, neutral outside the action (as training's FK).
-    poseFromAction(this.rig, this.codec, action, this.learnedPose);
+    // (An offset start is a Float32Array already: its copy in `prev` holds the same numbers.)
+    poseFromAction(this.rig, this.codec, at === 0 ? action : prev, this.learnedPose);
     this.describe(this.learnedPose, this.learnedDescription, this.fk);
-    this.state.row('description', i).set(this.learnedDescription);
+    this.descriptions[i].set(this.learnedDescription);
   }
 
   /** One step of the models for every row; read the results with alpha() and beta(). */
@@ -151,8 +179,11 @@ export class ModelStepper {
       for (let i = 0; i < this.rows; i++) dst.set(this.state.row(p.name, i), i * p.size);
     }
     const start = feeds.start.data as Float32Array;
-    for (let i = 0; i < this.rows; i++)
-      start.set(this.condition.start(this.state.row('condition', i)), i * ACTION_SIZE);
+    const at = this.condition.startOffset;
+    for (let i = 0; i < this.rows; i++) {
+      const c = this.conditions[i];
+      for (let k = 0; k < ACTION_SIZE; k++) start[i * ACTION_SIZE + k] = c[at + k];
+    }
     const s = this.models.sessions!;
     const take = (t: ort.Tensor, name: string) => {
       const src = t.data as Float32Array;

@@ -15,7 +15,7 @@ import { GestureAgent, type AgentHost } from './gestureAgent.ts';
 import { defaultFrames, manifestCodec, type AgentManifest } from './manifest.ts';
 import { loadModels, type AgentModels, type ModelReader } from './sessions.ts';
 import { restPoseOf, startAction } from './startPose.ts';
-import { BatchWriter, type StepOutput } from './stepBatch.ts';
+import { BatchWriter, OutputViews, copy32, copy64, type StepOutput } from './stepBatch.ts';
 import { LocalEngine, StepCore, type StepEngine } from './stepCore.ts';
 import { StepClock } from './stepClock.ts';
 import { StyleTable, type StyleEntry, type StyleListing } from './styles.ts';
@@ -67,6 +67,11 @@ export class AgentPool implements AgentHost {
   private updating: Promise<number> | null = null;
   /** One step at a time: the rows and the list of agents stepped are shared. */
   private inFlight = false;
+  /** The engine's last output, and views of its rows where it is the same from step to step. */
+  private lastOut: StepOutput | null = null;
+  private outViews: OutputViews | null = null;
+  /** stepObjectives wrote conditions of the caller's into the models' rows. */
+  private conditionsGiven = false;
   /**
    * @internal for the benchmark: milliseconds of this thread spent in steps (planning, the
    * engine's synchronous part, applying the results, interpolating); in-thread the models'
@@ -250,26 +255,31 @@ export class AgentPool implements AgentHost {
   private async stepBusyAgents(): Promise<void> {
     let t = performance.now();
     const stepping = this.stepping;
-    stepping.length = 0;
-    for (const agent of this.agents) {
+    let count = 0;
+    for (let i = 0; i < this.agents.length; i++) {
+      const agent = this.agents[i];
       agent.beginStep();
       // An agent turning before a point holds its pose: the models start once it faces the
       // target. One holding a point shows its hold without them (agent/holdPose.ts).
-      if (agent.active && !agent.turnStep() && !agent.holdStep()) stepping.push(agent);
+      if (agent.active && !agent.turnStep() && !agent.holdStep()) stepping[count++] = agent;
     }
+    // Written in place and trimmed to its count (emptying it would give up its storage).
+    stepping.length = count;
     if (stepping.length === 0) return void (this.mainThreadMs += performance.now() - t);
     const batch = this.batch;
     batch.clear();
-    for (const agent of stepping) {
+    for (let s = 0; s < stepping.length; s++) {
+      const agent = stepping[s];
       const start = agent.takeStart();
       const a = agent.active!;
       agent.progressStep(); // a moving target read, the progress advanced
-      const k = batch.add(agent.index, agent.condition, a.gesture, a.t / a.frames);
+      const k = batch.add(agent.index, a.gesture, a.t, a.frames, a.head);
+      // The gesture's first step: its start, and its condition (written once, kept by the
+      // models' side); every row's condition again after stepObjectives gave others.
       if (start) batch.reset(k, start, agent.stance);
-      const objective = batch.objective(k);
-      for (let j = 0; j < 5; j++) objective[j] = a.head[j];
-      objective[5] = a.t / a.frames;
+      if (start || this.conditionsGiven) batch.condition(k, agent.condition);
     }
+    this.conditionsGiven = false;
     // The engine's own part of the call (in a worker, posting the plan) is the page's too.
     const running = this.engine.run(batch);
     this.mainThreadMs += performance.now() - t;
@@ -310,12 +320,18 @@ export class AgentPool implements AgentHost {
     for (const agent of this.agents) {
       const i = agent.index;
       const a = agent.active;
-      const condition = conditions
-        ? Array.prototype.slice.call(conditions, i * c, (i + 1) * c)
-        : agent.condition;
-      const k = batch.add(i, condition, a ? a.gesture : null, a ? a.t / a.frames : 0);
-      const objective = batch.objective(k);
-      for (let j = 0; j < 6; j++) objective[j] = objectives[i * 6 + j];
+      const k = batch.add(
+        i,
+        a ? a.gesture : null,
+        a ? a.t : 0,
+        a ? a.frames : 1,
+        null,
+        objectives,
+        i * 6,
+      );
+      if (conditions) batch.condition(k, conditions, i * c);
+      else batch.condition(k, agent.condition);
+      this.conditionsGiven ||= conditions !== undefined;
       agent.beginStep();
     }
     this.inFlight = true;
@@ -340,19 +356,26 @@ export class AgentPool implements AgentHost {
 
   /** After a run: each stepped agent's action, and its pose and description where it takes them. */
   private applyOutput(stepped: readonly GestureAgent[], out: StepOutput): void {
+    // An output that lasts (the in-thread engine's, the same every step) is copied out of
+    // through views of its rows made once; a worker's, new at each step, by offset.
+    if (out !== this.outViews?.out)
+      this.outViews = out === this.lastOut ? new OutputViews(out) : null;
+    this.lastOut = out;
+    const views = this.outViews;
     const p = this.restPose.length;
     for (let k = 0; k < stepped.length; k++) {
       const agent = stepped[k];
       const i = agent.index;
-      this.actions.set(
-        out.actions.subarray(k * ACTION_SIZE, (k + 1) * ACTION_SIZE),
-        i * ACTION_SIZE,
-      );
+      if (views) this.actions.set(views.actions[k], i * ACTION_SIZE);
+      else copy32(this.actions, i * ACTION_SIZE, out.actions, k * ACTION_SIZE, ACTION_SIZE);
       if (!agent.takesStep) continue;
-      agent.pose.set(out.poses.subarray(k * p, (k + 1) * p));
-      agent.description.set(
-        out.descriptions.subarray(k * DESCRIPTION_SIZE, (k + 1) * DESCRIPTION_SIZE),
-      );
+      if (views) {
+        agent.pose.set(views.poses[k]);
+        agent.description.set(views.descriptions[k]);
+      } else {
+        copy64(agent.pose, 0, out.poses, k * p, p);
+        copy64(agent.description, 0, out.descriptions, k * DESCRIPTION_SIZE, DESCRIPTION_SIZE);
+      }
     }
   }
 }

@@ -1,7 +1,8 @@
 /**
  * One step's work for a pool, as flat typed arrays: the rows stepped (agents), each row's
- * objective, condition and gesture (for the display layers), and the rows whose models' state
- * resets first. Plain data, so that it crosses to a worker as it is (agent/workerEngine.ts);
+ * objective and gesture (for the display layers), the rows whose models' state resets first, and
+ * the rows whose condition is written (a gesture's condition is constant: it is sent once, at
+ * the gesture's first step, and the models' side keeps it). Plain data, so that it crosses to a worker as it is (agent/workerEngine.ts);
  * the step's results come back the same way (`StepOutput`).
  */
 import { ACTION_SIZE } from '../rig/codec.ts';
@@ -19,7 +20,9 @@ export interface StepBatch {
   rows: Int32Array;
   /** [count * OBJECTIVE_SIZE] objectives o_t. */
   objectives: Float32Array;
-  /** [count * C] conditions c. */
+  /** Positions in the batch of the rows whose condition c is written before the step, and their conditions [conditionCount * C]. */
+  conditionCount: number;
+  conditioned: Int32Array;
   conditions: Float32Array;
   /** [count * GESTURE_ROW] the gesture each row's pose is composed with. */
   gestures: Float64Array;
@@ -48,13 +51,36 @@ export function createOutput(rows: number, poseSize: number): StepOutput {
   };
 }
 
+/**
+ * Views of each row of an output that lasts (the in-thread engine's, written step after step),
+ * made once: rows are then composed into and copied out of in place, whole (memcpy), with no
+ * view made per step.
+ */
+export class OutputViews {
+  readonly poses: Float64Array[];
+  readonly descriptions: Float64Array[];
+  readonly actions: Float32Array[];
+
+  constructor(readonly out: StepOutput) {
+    const rows = out.actions.length / ACTION_SIZE;
+    const p = out.poses.length / rows;
+    const view = <T extends Float32Array | Float64Array>(a: T, width: number) =>
+      Array.from({ length: rows }, (_, k) => a.subarray(k * width, (k + 1) * width) as T);
+    this.poses = view(out.poses, p);
+    this.descriptions = view(out.descriptions, DESCRIPTION_SIZE);
+    this.actions = view(out.actions, ACTION_SIZE);
+  }
+}
+
 /** A batch of up to `rows` rows, written in place step after step (a step allocates nothing). */
 export class BatchWriter implements StepBatch {
   count = 0;
   resetCount = 0;
+  conditionCount = 0;
   noise: Float32Array | null = null;
   readonly rows: Int32Array;
   readonly objectives: Float32Array;
+  readonly conditioned: Int32Array;
   readonly conditions: Float32Array;
   readonly gestures: Float64Array;
   readonly resets: Int32Array;
@@ -68,6 +94,7 @@ export class BatchWriter implements StepBatch {
   ) {
     this.rows = new Int32Array(rows);
     this.objectives = new Float32Array(rows * OBJECTIVE_SIZE);
+    this.conditioned = new Int32Array(rows);
     this.conditions = new Float32Array(rows * conditionSize);
     this.gestures = new Float64Array(rows * GESTURE_ROW);
     this.resets = new Int32Array(rows);
@@ -78,21 +105,45 @@ export class BatchWriter implements StepBatch {
   clear(noise: Float32Array | null = null): void {
     this.count = 0;
     this.resetCount = 0;
+    this.conditionCount = 0;
     this.noise = noise;
   }
 
-  /** Adds agent `index` as the next row; returns its position in the batch. */
-  add(index: number, condition: ArrayLike<number>, gesture: Gesture | null, progress: number) {
+  /**
+   * Adds agent `index` as the next row, its gesture at progress t / frames and its objective:
+   * the head (OBJECTIVE_SIZE - 1 numbers) and the progress, or OBJECTIVE_SIZE numbers of
+   * `objective` from `at` where `head` is null. Returns the row's position in the batch. (The
+   * progress is taken as two integers: a fraction passed as an argument is a boxed number.)
+   */
+  add(
+    index: number,
+    gesture: Gesture | null,
+    t: number,
+    frames: number,
+    head: ArrayLike<number> | null,
+    objective?: ArrayLike<number>,
+    at = 0,
+  ): number {
     const k = this.count++;
     this.rows[k] = index;
-    this.conditions.set(condition, k * this.conditionSize);
-    writeGesture(gesture, progress, this.gestures, k * GESTURE_ROW);
+    writeGesture(gesture, this.gestures, k * GESTURE_ROW);
+    if (gesture) this.gestures[k * GESTURE_ROW + GESTURE_PROGRESS] = t / frames;
+    const o = this.objectives,
+      ok = k * OBJECTIVE_SIZE;
+    if (head) {
+      for (let j = 0; j < OBJECTIVE_SIZE - 1; j++) o[ok + j] = head[j];
+      o[ok + OBJECTIVE_SIZE - 1] = t / frames;
+    } else for (let j = 0; j < OBJECTIVE_SIZE; j++) o[ok + j] = objective![at + j];
     return k;
   }
 
-  /** Row k's objective [OBJECTIVE_SIZE] (a view). */
-  objective(k: number): Float32Array {
-    return this.objectives.subarray(k * OBJECTIVE_SIZE, (k + 1) * OBJECTIVE_SIZE);
+  /** Row k's condition is written before the step: C numbers of `condition` from `at`. */
+  condition(k: number, condition: ArrayLike<number>, at = 0): void {
+    const r = this.conditionCount++;
+    this.conditioned[r] = k;
+    const c = this.conditions,
+      size = this.conditionSize;
+    for (let j = 0; j < size; j++) c[r * size + j] = condition[at + j];
   }
 
   /** Row k resets from `start` [ACTION_SIZE] before the step, its pose composed over `stance` from then on. */
@@ -111,7 +162,9 @@ export class BatchWriter implements StepBatch {
       count: this.count,
       rows: take(this.rows, this.count),
       objectives: take(this.objectives, this.count * OBJECTIVE_SIZE),
-      conditions: take(this.conditions, this.count * this.conditionSize),
+      conditionCount: this.conditionCount,
+      conditioned: take(this.conditioned, this.conditionCount),
+      conditions: take(this.conditions, this.conditionCount * this.conditionSize),
       gestures: take(this.gestures, this.count * GESTURE_ROW),
       resetCount: this.resetCount,
       resets: take(this.resets, this.resetCount),
@@ -122,40 +175,75 @@ export class BatchWriter implements StepBatch {
   }
 }
 
+/**
+ * dst[dstAt ...] = the n numbers of src from srcAt, in a loop (a subarray would make a view);
+ * one function per array type, so that each stays monomorphic wherever it is called from.
+ */
+export function copy32(
+  dst: Float32Array,
+  dstAt: number,
+  src: Float32Array,
+  srcAt: number,
+  n: number,
+): void {
+  for (let j = 0; j < n; j++) dst[dstAt + j] = src[srcAt + j];
+}
+
+export function copy64(
+  dst: Float64Array,
+  dstAt: number,
+  src: Float64Array,
+  srcAt: number,
+  n: number,
+): void {
+  for (let j = 0; j < n; j++) dst[dstAt + j] = src[srcAt + j];
+}
+
 /** The buffers of a batch or output, for postMessage's transfer list. */
 export function buffersOf(x: StepBatch | StepOutput): ArrayBuffer[] {
   const arrays =
     'rows' in x
-      ? [x.rows, x.objectives, x.conditions, x.gestures, x.resets, x.starts, x.stances, x.noise]
+      ? [
+          x.rows,
+          x.objectives,
+          x.conditioned,
+          x.conditions,
+          x.gestures,
+          x.resets,
+          x.starts,
+          x.stances,
+          x.noise,
+        ]
       : [x.poses, x.descriptions, x.actions];
   return arrays.filter((a) => a !== null).map((a) => a.buffer as ArrayBuffer);
 }
 
-function writeGesture(g: Gesture | null, progress: number, out: Float64Array, o: number): void {
+/** Row `o` of `out`: the gesture's kind, arm and target or exaggeration; its progress is the caller's. */
+function writeGesture(g: Gesture | null, out: Float64Array, o: number): void {
   out.fill(0, o, o + GESTURE_ROW);
   if (!g) return;
   out[o] = g.type === 'point' ? 1 : 2;
   out[o + 1] = g.arm === 'left' ? 0 : 1;
   if (g.type === 'point') for (let k = 0; k < 3; k++) out[o + 2 + k] = g.target[k];
   else out[o + 2] = g.exaggeration;
-  out[o + GESTURE_PROGRESS] = progress;
 }
 
 /**
- * The gesture of row `o` of `rows`, reusing `last` where it is the same one (a gesture lasts
- * many steps: it is rebuilt only when it changes).
+ * The gesture of row `o` of `rows`, reusing `last` (the caller's own, from its last call for the
+ * same row) where it is of the same kind and arm: a gesture lasts many steps, and a point whose
+ * target moves has it updated in place, so that neither is rebuilt at every step.
  */
 export function readGesture(rows: Float64Array, o: number, last: Gesture | null): Gesture | null {
   const kind = rows[o];
   if (kind === 0) return null;
   const arm = rows[o + 1] === 0 ? 'left' : 'right';
   if (kind === 1) {
-    const [x, y, z] = [rows[o + 2], rows[o + 3], rows[o + 4]];
     if (last?.type === 'point' && last.arm === arm) {
-      const t = last.target;
-      if (t[0] === x && t[1] === y && t[2] === z) return last;
+      const t = last.target as number[];
+      for (let k = 0; k < 3; k++) t[k] = rows[o + 2 + k];
+      return last;
     }
-    return { type: 'point', arm, target: [x, y, z] };
+    return { type: 'point', arm, target: [rows[o + 2], rows[o + 3], rows[o + 4]] };
   }
   const exaggeration = rows[o + 2];
   if (last?.type === 'wave' && last.arm === arm && last.exaggeration === exaggeration) return last;

@@ -18,7 +18,10 @@ import { restPoseOf } from './startPose.ts';
 import {
   GESTURE_PROGRESS,
   GESTURE_ROW,
+  copy32,
+  copy64,
   createOutput,
+  OutputViews,
   readGesture,
   type BatchWriter,
   type StepBatch,
@@ -59,6 +62,9 @@ export class StepCore {
   /** Each row's latest gesture, reused while it lasts. */
   private readonly gestures: (Gesture | null)[];
   private readonly action = new Float64Array(ACTION_SIZE);
+  /** A row's composed pose and its description, before they are copied into the output. */
+  private readonly pose: Float64Array;
+  private readonly description = new Float64Array(DESCRIPTION_SIZE);
   private readonly poseSize: number;
 
   constructor(rig: Rig, models: AgentModels, options: CoreOptions) {
@@ -72,6 +78,7 @@ export class StepCore {
     this.scratch = createPoseBuffers(rig.joints.length);
     const rest = restPoseOf(m, rig);
     this.poseSize = rest.length;
+    this.pose = new Float64Array(rest.length);
     this.stances = Array.from({ length: options.size }, () => Float64Array.from(rest));
     this.gestures = new Array<Gesture | null>(options.size).fill(null);
   }
@@ -88,31 +95,38 @@ export class StepCore {
     return this.stepper.run();
   }
 
-  /** One step of the batch's rows into `out` (sized for them: createOutput). */
-  async run(b: StepBatch, out: StepOutput): Promise<void> {
+  /**
+   * One step of the batch's rows into `out` (sized for them: createOutput), each row composed in
+   * place where `views` of `out` are given. Allocates nothing: the rows are read and written by
+   * offset or through views made once.
+   */
+  async run(b: StepBatch, out: StepOutput, views: OutputViews | null = null): Promise<void> {
     const stepper = this.stepper;
+    const p = this.poseSize;
     for (let r = 0; r < b.resetCount; r++) {
       const i = b.rows[b.resets[r]];
-      stepper.reset(i, b.starts.subarray(r * ACTION_SIZE, (r + 1) * ACTION_SIZE));
-      this.stances[i].set(b.stances.subarray(r * this.poseSize, (r + 1) * this.poseSize));
+      stepper.reset(i, b.starts, r * ACTION_SIZE);
+      copy64(this.stances[i], 0, b.stances, r * p, p);
     }
+    // A gesture's condition, at its first step: the row keeps it for the steps after.
     const c = stepper.condition.size;
+    for (let r = 0; r < b.conditionCount; r++)
+      copy32(stepper.conditionRow(b.rows[b.conditioned[r]]), 0, b.conditions, r * c, c);
     for (let k = 0; k < b.count; k++) {
       const i = b.rows[k];
-      stepper.objective(i).set(b.objectives.subarray(k * OBJECTIVE_SIZE, (k + 1) * OBJECTIVE_SIZE));
-      stepper.conditionRow(i).set(b.conditions.subarray(k * c, (k + 1) * c));
+      copy32(stepper.objective(i), 0, b.objectives, k * OBJECTIVE_SIZE, OBJECTIVE_SIZE);
       const noise = stepper.noise(i);
       const z = noise.length;
-      if (b.noise) noise.set(b.noise.subarray(k * z, (k + 1) * z));
+      if (b.noise) copy32(noise, 0, b.noise, k * z, z);
       // Drawn row after row, then the Betas row after row: one seed gives one sequence.
       else for (let j = 0; j < z; j++) noise[j] = this.sampler ? this.sampler.normal() : 0;
     }
     await stepper.run();
-    for (let k = 0; k < b.count; k++) this.applyRow(b, k, out);
+    for (let k = 0; k < b.count; k++) this.applyRow(b, k, out, views);
   }
 
   /** Row k's action (the Beta's mean, or a draw), its carry, its composed pose and description. */
-  private applyRow(b: StepBatch, k: number, out: StepOutput): void {
+  private applyRow(b: StepBatch, k: number, out: StepOutput, views: OutputViews | null): void {
     const i = b.rows[k];
     const alpha = this.stepper.alpha(i),
       beta = this.stepper.beta(i);
@@ -127,7 +141,7 @@ export class StepCore {
     this.stepper.carry(i, this.action);
     const o = k * GESTURE_ROW;
     const gesture = (this.gestures[i] = readGesture(b.gestures, o, this.gestures[i]));
-    const pose = out.poses.subarray(k * this.poseSize, (k + 1) * this.poseSize);
+    const pose = views ? views.poses[k] : this.pose;
     this.layers.compose(
       this.stances[i],
       this.action,
@@ -135,17 +149,17 @@ export class StepCore {
       b.gestures[o + GESTURE_PROGRESS],
       pose,
     );
-    this.describe(
-      pose,
-      out.descriptions.subarray(k * DESCRIPTION_SIZE, (k + 1) * DESCRIPTION_SIZE),
-      this.scratch,
-    );
+    if (views) return void this.describe(pose, views.descriptions[k], this.scratch);
+    this.describe(pose, this.description, this.scratch);
+    copy64(out.poses, k * this.poseSize, pose, 0, this.poseSize);
+    copy64(out.descriptions, k * DESCRIPTION_SIZE, this.description, 0, DESCRIPTION_SIZE);
   }
 }
 
 /** The models in this thread: a StepCore, its output written in place step after step. */
 export class LocalEngine implements StepEngine {
   private readonly out: StepOutput;
+  private readonly views: OutputViews;
 
   constructor(
     private readonly core: StepCore,
@@ -153,6 +167,7 @@ export class LocalEngine implements StepEngine {
     poseSize: number,
   ) {
     this.out = createOutput(rows, poseSize);
+    this.views = new OutputViews(this.out);
   }
 
   get fused(): boolean {
@@ -164,7 +179,7 @@ export class LocalEngine implements StepEngine {
   }
 
   async run(batch: StepBatch): Promise<StepOutput> {
-    await this.core.run(batch, this.out);
+    await this.core.run(batch, this.out, this.views);
     return this.out;
   }
 
