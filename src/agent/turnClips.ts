@@ -48,6 +48,8 @@ export class TurnCurves {
   private readonly offsets: Float64Array;
   private readonly samples: number;
   private readonly width: number;
+  private i = 0;
+  private f = 0;
 
   constructor(c: TurnClassFile, joints: number) {
     this.angle = (c.angleDeg * Math.PI) / 180;
@@ -60,13 +62,15 @@ export class TurnCurves {
 
   /** The fraction of the turn the hips have made at u. */
   yawAt(u: number): number {
-    const [i, f] = this.locate(u);
+    this.locate(u);
+    const { i, f } = this;
     return this.yaw[i] + (this.yaw[i + 1] - this.yaw[i]) * f;
   }
 
   /** Joint slot `k`'s offset at u into out[o..o+4] (normalised linear blend of the two samples). */
   offsetAt(u: number, k: number, out: Float64Array, o: number): void {
-    const [i, f] = this.locate(u);
+    this.locate(u);
+    const { i, f } = this;
     const a = i * this.width + k * 4,
       b = a + this.width;
     const d = this.offsets;
@@ -81,10 +85,11 @@ export class TurnCurves {
     for (let c = 0; c < 4; c++) out[o + c] /= n;
   }
 
-  private locate(u: number): [number, number] {
+  /** The sample before u and the fraction of the way to the next, into i and f (allocating nothing). */
+  private locate(u: number): void {
     const x = Math.min(1, Math.max(0, u)) * (this.samples - 1);
-    const i = Math.min(this.samples - 2, Math.floor(x));
-    return [i, x - i];
+    this.i = Math.min(this.samples - 2, Math.floor(x));
+    this.f = x - this.i;
   }
 }
 
