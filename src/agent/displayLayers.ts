@@ -6,7 +6,7 @@
  * poses through this.
  */
 import { setActionJoints, type ActionCodec } from '../rig/codec.ts';
-import { createPoseBuffers, fkRig, type PoseBuffers } from '../rig/fk.ts';
+import { createPoseBuffers, fkClosure, fkJoints, type PoseBuffers } from '../rig/fk.ts';
 import type { Gesture } from '../rig/objective.ts';
 import type { Vec } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
@@ -22,6 +22,8 @@ export class DisplayLayers {
   private readonly handShapes: HandShapes | null;
   private readonly aim: AimCorrector | null;
   private readonly fk: PoseBuffers;
+  /** The joints the head turn and the gaze read (the eyes, the head and their ancestors): FK visits these alone. */
+  private readonly headChain: Int32Array;
 
   constructor(
     private readonly rig: Rig,
@@ -34,6 +36,10 @@ export class DisplayLayers {
     this.handShapes = manifest.handShapes ? parseHandShapes(rig, manifest.handShapes) : null;
     this.aim = aimCorrection ? new AimCorrector(rig) : null;
     this.fk = createPoseBuffers(rig.joints.length);
+    this.headChain = fkClosure(rig.parents, [
+      ...Array.from(rig.effectorJoints).filter((j) => /Eye$/.test(rig.joints[j])),
+      rig.index('Head'),
+    ]);
     const moving = new Set<number>(codec.joints);
     for (const j of rig.effectorJoints) if (/Eye$/.test(rig.joints[j])) moving.add(j);
     if (this.handShapes)
@@ -62,11 +68,15 @@ export class DisplayLayers {
     const target = gesture.type === 'point' ? gesture.target : null;
     const weight = handShapeWeight(progress);
     if (target && weight > 0) {
-      this.headTurn.apply(out, fkRig(this.rig, out, this.fk), target, weight);
+      this.headTurn.apply(out, this.headFk(out), target, weight);
     }
     // The eyes from the head as turned.
-    this.gaze.apply(out, fkRig(this.rig, out, this.fk), target, weight);
+    this.gaze.apply(out, this.headFk(out), target, weight);
     if (this.handShapes) applyHandShape(this.handShapes, gesture.type, gesture.arm, progress, out);
     if (this.aim && target) this.aim.apply(out, gesture.arm, target, progress);
+  }
+
+  private headFk(pose: Float64Array): PoseBuffers {
+    return fkJoints(this.fk, pose, this.rig.offsets, this.rig.parents, this.headChain);
   }
 }
