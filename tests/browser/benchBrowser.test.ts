@@ -18,7 +18,7 @@ describe('rlanimate bench --browser', () => {
       [['--browser', '--agents', '1,x'], /--agents must list pool sizes from 1 to 1024, not '1,x'/],
       [['--browser', '--repeats', '0'], /--repeats must be an integer of at least 1, not '0'/],
       [['--browser', '--models', 'x'], /--models does not apply to bench --browser/],
-      [['--agents', '1'], /--agents applies to bench --browser only/],
+      [['--agents', '1'], /--agents applies to bench --browser and bench --compare only/],
     ] as const) {
       const r = await bench(...args);
       expect(r.status).toBe(2);
