@@ -202,7 +202,8 @@ class BatchRunner {
     for (let k = 0; k < ACTION_SIZE; k++) this.action[k] = alpha[k] / (alpha[k] + beta[k]);
     s.carry(i, this.action);
     const { gesture, frames } = row.request;
-    if (this.layers) this.layers.compose(row.stance, this.action, gesture, t / frames, this.pose);
+    if (this.layers)
+      this.layers.compose(row.stance, this.action, gesture, t / frames, this.pose, i);
     else {
       this.pose.set(row.stance);
       setActionJoints(this.codec, this.action, this.pose);

@@ -48,12 +48,18 @@ export class DisplayLayers {
     this.movingJoints = Int32Array.from([...moving].sort((a, b) => a - b));
   }
 
+  /** Row `row` begins again (a new agent or start pose): it shows no correction carried over. */
+  reset(row: number): void {
+    this.aim?.reset(row);
+  }
+
   /** The joints compose() may set: every other joint holds the stance's rotation. */
   readonly movingJoints: Int32Array;
 
   /**
    * out = `stance` with the action's joints, and the layers of `gesture` at progress p = t/N
-   * (none where gesture is null). Allocates nothing.
+   * (none where gesture is null), for row `row` of the caller's rows (the aim correction eases
+   * over a row's steps). Allocates nothing.
    */
   compose(
     stance: Float64Array,
@@ -61,10 +67,14 @@ export class DisplayLayers {
     gesture: Gesture | null,
     progress: number,
     out: Float64Array,
+    row = 0,
   ): void {
     out.set(stance);
     setActionJoints(this.codec, action, out);
-    if (!gesture) return;
+    if (!gesture) {
+      this.aim?.follow(out, null, null, progress, row);
+      return;
+    }
     const target = gesture.type === 'point' ? gesture.target : null;
     const weight = handShapeWeight(progress);
     if (target && weight > 0) {
@@ -73,7 +83,7 @@ export class DisplayLayers {
     // The eyes from the head as turned.
     this.gaze.apply(out, this.headFk(out), target, weight);
     if (this.handShapes) applyHandShape(this.handShapes, gesture.type, gesture.arm, progress, out);
-    if (this.aim && target) this.aim.apply(out, gesture.arm, target, progress);
+    this.aim?.follow(out, gesture.arm, target, progress, row);
   }
 
   private headFk(pose: Float64Array): PoseBuffers {

@@ -59,6 +59,7 @@ export class HoldPose {
   begin(pose: Float64Array, target: ArrayLike<number>): void {
     this.start.set(pose);
     for (let c = 0; c < 3; c++) this.from[c] = target[c];
+    this.aim?.reset(0);
   }
 
   /** Whether `target` is elsewhere than where the hold began. */
@@ -84,7 +85,7 @@ export class HoldPose {
     this.swing(out, arm, target, 1);
     this.headTurn.apply(out, fkRig(this.rig, out, this.fk), target, 1);
     this.gaze.apply(out, fkRig(this.rig, out, this.fk), target, 1);
-    if (this.aim) this.aim.apply(out, arm, target, progress);
+    this.aim?.follow(out, arm, target, progress);
     describePose(this.rig, fkRig(this.rig, out, this.fk), description);
   }
 
@@ -104,7 +105,7 @@ export class HoldPose {
     const w = 1 - smoothstep(k / (RELEASE_FADE_S * fps));
     if (w <= 0 || !this.moved(target)) return;
     this.swing(pose, arm, target, w);
-    if (this.aim) this.aim.apply(pose, arm, target, progress);
+    this.aim?.follow(pose, arm, target, progress);
     describePose(this.rig, fkRig(this.rig, pose, this.fk), description);
   }
 

@@ -4,7 +4,12 @@
  */
 import { describe, expect, it } from 'vitest';
 import { AgentPool } from '../../src/agent/index.ts';
-import { AIM_NONE_DEG, AimCorrector, aimWeight } from '../../src/agent/aimCorrection.ts';
+import {
+  AIM_CREEP_M,
+  AIM_NONE_DEG,
+  AimCorrector,
+  aimWeight,
+} from '../../src/agent/aimCorrection.ts';
 import { canonicalRig as rig, fkRig, pointDirection } from '../../src/rig/index.ts';
 import { mulVec } from '../../src/rig/quat.ts';
 import { editedReader } from './tinyAgent.ts';
@@ -180,6 +185,47 @@ describe('aim correction', () => {
     for (let t = 1; t <= 60; t++)
       most = Math.max(most, Math.abs(aimWeight(0, t / 60) - aimWeight(0, (t - 1) / 60)));
     expect(most).toBeLessThan(1 / 6);
+  });
+
+  it('shown over steps, eases onto the aim no faster than its rate limit, then stays on it', async () => {
+    // The pose held still from the first step, 12 degrees off: the frame's correction is full at
+    // once, the shown one creeps to it at AIM_CREEP_M of fingertip travel a step.
+    const shown = await pointedPose([0.7, 0.4, 1.6]);
+    const { base, dir } = finger(shown);
+    const target = offTarget(base, dir, 12, 1);
+    const corrector = new AimCorrector(rig);
+    const tip = (pose: Float64Array) => {
+      const p = fkRig(rig, pose).positions,
+        t = rig.index('LeftHandIndex4') * 3;
+      return [p[t], p[t + 1], p[t + 2]];
+    };
+    const still = tip(shown);
+    const tips: number[][] = [];
+    let last = Infinity;
+    for (let t = 0; t < 40; t++) {
+      const pose = Float64Array.from(shown);
+      corrector.follow(pose, 'left', target, 0.5, 3);
+      tips.push(tip(pose));
+      last = finger(pose, target).deg;
+    }
+    const steps = tips.slice(1).map((p, k) => Math.hypot(...p.map((v, c) => v - tips[k][c])));
+    // The first step only sees the fingertip (no step of the models' yet): no correction.
+    expect(Math.hypot(...tips[0].map((v, c) => v - still[c]))).toBeLessThan(1e-9);
+    expect(Math.max(...steps)).toBeLessThan(AIM_CREEP_M * 1.05);
+    expect(Math.max(...steps)).toBeGreaterThan(AIM_CREEP_M * 0.5);
+    expect(last).toBeLessThan(0.5);
+    // A gesture that ends (no target) eases the correction out the same way.
+    const out: number[][] = [];
+    for (let t = 0; t < 40; t++) {
+      const pose = Float64Array.from(shown);
+      corrector.follow(pose, null, null, 1, 3);
+      out.push(tip(pose));
+    }
+    const back = out.map((p, k) =>
+      Math.hypot(...p.map((v, c) => v - (k ? out[k - 1] : tips[39])[c])),
+    );
+    expect(Math.max(...back)).toBeLessThan(AIM_CREEP_M * 1.05);
+    expect(Math.hypot(...out[39].map((v, c) => v - still[c]))).toBeLessThan(1e-6);
   });
 
   it('the pool shows the corrected finger', async () => {
