@@ -19,7 +19,7 @@ export function onWaveScale(clip: Clip): boolean {
 
 /**
  * The grid: half to twice the swing, in 12 equal log steps (factor 1 among them), about the
- * range of the dataset's own re-scales (0.5 to 1.8, import/importedDataset.ts): far beyond it
+ * range of the dataset's own re-scales (0.4 to 2.2, import/importedDataset.ts): far beyond it
  * the arm flails.
  */
 const LOG_RANGE = Math.log(2);

@@ -8,11 +8,14 @@
  *   direction changes;
  * - re-scaling a wave: the arm's rotations swing about their mean over the raised phase, and
  *   that swing is scaled, blended in by the same kind of profile; the copy's exaggeration is
- *   measured again on the fixed scale (waveScale.ts).
+ *   measured again on the fixed scale (waveScale.ts). Widened 'outward', only the half of each
+ *   swing that carries the wrist away from the body's midline grows, so a bigger wave goes away
+ *   from the face, as people exaggerate one.
  */
 import { makeClip, clipPoses, type Clip } from '../data/clip.ts';
 import { clipPositions } from '../data/clipPositions.ts';
 import { apexFrame, type PositionSequence } from '../metrics/index.ts';
+import { INDEX, SIDE, WRIST } from '../metrics/joints.ts';
 import { aimArm, type AimRay } from '../rig/aim.ts';
 import type { Arm } from '../rig/objective.ts';
 import { applyFraction, mirrorMap, mirrorPose } from '../rig/pose.ts';
@@ -20,8 +23,6 @@ import { inv, mul, normalize } from '../rig/quat.ts';
 import type { Rig } from '../rig/rig.ts';
 import { WAVE_EXAGGERATION_SCALE, waveExaggeration, waveMeasure } from './waveScale.ts';
 
-const SIDE = { left: 0, right: 5 } as const;
-const INDEX = 4;
 /** The finger people see, from its base to its tip: what labels and re-aiming point. */
 export const VISIBLE_FINGER: AimRay = ['HandIndex1', 'HandIndex4'];
 
@@ -107,8 +108,46 @@ function waveChain(rig: Rig, arm: Arm): number[] {
   return ['Arm', 'ForeArm', 'Hand'].map((j) => rig.index(side + j));
 }
 
-/** Scales the wave's swing about its mean raised pose by `factor` (1 leaves it unchanged). */
-export function rescaleWave(rig: Rig, clip: Clip, factor: number, name: string): Clip {
+/** The wrist's offset from its mean (metres) over which an 'outward' widening fades in. */
+const OUTWARD_FADE_M = 0.03;
+
+/**
+ * Per frame, 1 where the wrist is out from its mean raised position (away from the midline), 0
+ * where it is in, with a smooth step of OUTWARD_FADE_M between.
+ */
+function outwardWeights(x: PositionSequence, arm: Arm, raised: Float64Array): Float64Array {
+  const w = (SIDE[arm] + WRIST) * 3;
+  const sign = arm === 'left' ? 1 : -1; // the left arm is on +x
+  let sum = 0,
+    weight = 0;
+  for (let t = 0; t < x.frames; t++) {
+    sum += raised[t] * x.data[t * 30 + w];
+    weight += raised[t];
+  }
+  const mean = weight > 0 ? sum / weight : 0;
+  return Float64Array.from({ length: x.frames }, (_, t) => {
+    const u = Math.min(
+      1,
+      Math.max(0, 0.5 + (sign * (x.data[t * 30 + w] - mean)) / (2 * OUTWARD_FADE_M)),
+    );
+    return u * u * (3 - 2 * u);
+  });
+}
+
+/** Which part of a wave's swing a re-scale widens: all of it, or its outward half. */
+export type SwingGrowth = 'both' | 'outward';
+
+/**
+ * Scales the wave's swing about its mean raised pose by `factor` (1 leaves it unchanged). With
+ * growth 'outward', a factor above 1 widens only the outward half of each swing.
+ */
+export function rescaleWave(
+  rig: Rig,
+  clip: Clip,
+  factor: number,
+  name: string,
+  growth: SwingGrowth = 'both',
+): Clip {
   const l = clip.label;
   if (l.type !== 'wave') throw new Error(`${clip.name}: only waving clips can be re-scaled`);
   if (!(factor > 0) || !Number.isFinite(factor))
@@ -118,6 +157,8 @@ export function rescaleWave(rig: Rig, clip: Clip, factor: number, name: string):
   // The raised phase: the index base beyond 90% of its farthest reach from the start.
   const profile = reachProfile(x, l.arm, apexFrame(x, l.arm));
   const raised = Float64Array.from(profile, (w) => Math.min(1, Math.max(0, (w - 0.5) / 0.4)));
+  const grows =
+    growth === 'outward' && factor > 1 ? outwardWeights(x, l.arm, raised) : raised.map(() => 1);
   const out = frames.map((f) => Float64Array.from(f));
   const mean = new Float64Array(4);
   const d = new Float64Array(4);
@@ -141,7 +182,7 @@ export function rescaleWave(rig: Rig, clip: Clip, factor: number, name: string):
       // pose = mean * exp(s * log(mean^-1 f)), blended in over the raised phase.
       inv(d, 0, mean, 0);
       mul(d, 0, d, 0, f, j * 4);
-      applyFraction(out[t], j * 4, mean, 0, d, 0, 1 + (factor - 1) * raised[t]);
+      applyFraction(out[t], j * 4, mean, 0, d, 0, 1 + (factor - 1) * raised[t] * grows[t]);
       normalize(out[t], j * 4, out[t], j * 4);
     });
   }
@@ -153,6 +194,6 @@ export function rescaleWave(rig: Rig, clip: Clip, factor: number, name: string):
   };
   return makeClip(rig, name, out, label, {
     ...clip.provenance,
-    augmentation: `swing x${factor} of ${clip.name}`,
+    augmentation: `swing x${factor}${growth === 'outward' && factor > 1 ? ' outward' : ''} of ${clip.name}`,
   });
 }

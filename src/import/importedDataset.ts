@@ -28,6 +28,8 @@ const PER_TYPE = 50;
 export const REAIM_RANGES = { azimuth: [-80, 80], elevation: [-30, 60], distance: [1, 3] };
 /** Most a re-aimed clip's visible finger may miss its new target by at the apex, degrees. */
 export const REAIM_MAX_ERROR_DEG = 5;
+/** The factors waves are re-scaled by, as natural logs: 0.4 to 2.2 times the swing. */
+export const WAVE_RESCALE_LOG_RANGE: [number, number] = [Math.log(0.4), Math.log(2.2)];
 
 export interface ImportedDatasetOptions {
   /** Use flagged clips too (by default they are left out). */
@@ -149,27 +151,23 @@ export function importedDataset(
     if (k > PER_TYPE * 4) throw new Error('re-aiming keeps failing: too few usable pointing clips');
   }
 
-  // Training waving: the remaining motions on both arms, then re-scaled copies whose
-  // exaggeration stays inside the range of the training originals.
+  // Training waving: the remaining motions on both arms, then re-scaled copies by 0.4 to 2.2
+  // times the swing, widened outward (away from the face), so that within each motion the
+  // exaggeration spans a range and the swing grows with it.
   const trainWaveGroups = waveOrder.slice(2, n - 2);
   const waveBase = trainWaveGroups.flatMap((g) =>
     mirroredPair(g[0].clip, `wave-${g[0].clip.name}`),
   );
-  const range = [
-    exaggeration(trainWaveGroups[0]),
-    exaggeration(trainWaveGroups[trainWaveGroups.length - 1]),
-  ];
   const waves = shuffled(rng, waveBase).slice(0, PER_TYPE);
   for (let k = 0; waves.length < PER_TYPE; k++) {
     const base = waveBase[k % waveBase.length];
     for (let attempt = 0; attempt < 20; attempt++) {
       augmentation.rescaleTries++;
-      const factor = Math.round(rng.uniform(0.5, 1.8) * 100) / 100;
-      const clip = rescaleWave(rig, base, factor, `${base.name}-x${factor}`);
-      const e = clip.label.type === 'wave' ? clip.label.exaggeration : NaN;
+      const factor = Math.round(Math.exp(rng.uniform(...WAVE_RESCALE_LOG_RANGE)) * 100) / 100;
+      const clip = rescaleWave(rig, base, factor, `${base.name}-x${factor}`, 'outward');
       // A copy must still be a wave: a large factor can carry the forearm out of its raise.
       const swings = waveSwings(clipPositions(rig, clip), clip.label.arm).reversals;
-      if (e >= range[0] && e <= range[1] && swings >= WAVE_MIN_REVERSALS) {
+      if (swings >= WAVE_MIN_REVERSALS) {
         waves.push(clip);
         augmentation.rescaled++;
         break;

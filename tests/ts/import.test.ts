@@ -235,4 +235,32 @@ describe('augmentation', () => {
     expect(maxJointDistance(wave, rescaleWave(rig, wave, 1, 'same'), 0)).toBeLessThan(1e-6);
     expect(big.rotations.length).toBe(wave.rotations.length);
   });
+  it("widened 'outward', a wave grows away from the body's midline and keeps its inward swing", () => {
+    // The right wrist's x over the clip: the right arm is on -x, so outward is lower x.
+    // Over the raised frames (the wrist above the elbow), without the raise and the lowering
+    // (their first and last fifth), where the arm passes its widest on the way up and down.
+    const wristX = (c: Clip) => {
+      const x = clipPositions(rig, c);
+      const at = (t: number, j: number, k: number) => x.data[t * 30 + (5 + j) * 3 + k];
+      const raised = Array.from({ length: x.frames }, (_, t) => t).filter(
+        (t) => at(t, 3, 1) > at(t, 2, 1),
+      );
+      const cut = Math.floor(raised.length / 5);
+      return raised.slice(cut, raised.length - cut).map((t) => at(t, 3, 0));
+    };
+    const plain = wristX(wave);
+    const both = wristX(rescaleWave(rig, wave, 1.6, 'both'));
+    const out = wristX(rescaleWave(rig, wave, 1.6, 'out', 'outward'));
+    // Inward (the highest x) the outward copy stays within a centimetre of the clip, where
+    // widening both ways carries the hand further in.
+    expect(Math.abs(Math.max(...out) - Math.max(...plain))).toBeLessThan(0.01);
+    expect(Math.max(...both) - Math.max(...plain)).toBeGreaterThan(0.01);
+    // Outward it goes as far as widening both ways does.
+    expect(Math.min(...plain) - Math.min(...out)).toBeGreaterThan(0.01);
+    expect(Math.abs(Math.min(...out) - Math.min(...both))).toBeLessThan(0.01);
+    // Narrowed, 'outward' is the same as both ways.
+    const a = rescaleWave(rig, wave, 0.6, 'a', 'outward'),
+      b = rescaleWave(rig, wave, 0.6, 'b');
+    expect(maxJointDistance(a, b, 0)).toBeLessThan(1e-9);
+  });
 });

@@ -296,9 +296,6 @@ describeNeeding(clipsMissing, 'real Mixamo clips (../shared/mixamo)', () => {
       'test.wave.right': 2,
       seen: 10,
     });
-    const [lo, hi] = summary.waving.trainExaggeration;
-    for (const e of summary.waving.testExaggeration)
-      expect(e < lo || e > hi, `test wave ${e}`).toBe(true);
     expect(summary.import.rejected).toEqual([]);
     // Only what is outside point/ and wave/ (idles, turns, characters) is skipped, and it says so.
     const skipped: { file: string; reason: string }[] = summary.import.skipped;
@@ -325,5 +322,19 @@ describeNeeding(clipsMissing, 'real Mixamo clips (../shared/mixamo)', () => {
     expect(flagged.length).toBeGreaterThan(10);
     for (const f of flagged) expect(train.has(f) || sources(index.test).has(f), f).toBe(false);
     expect(index.seen.every((s: string) => index.train.includes(s))).toBe(true);
+    // The held-out waves are the most extreme motions: outside the training originals' range of
+    // exaggeration (the re-scaled copies go beyond it, so that the swing grows with it).
+    const exaggerationOf = (rel: string) => clip(rel).label.exaggeration as number;
+    const originals = index.train.filter(
+      (rel: string) =>
+        clip(rel).label.type === 'wave' &&
+        !String(clip(rel).provenance.augmentation ?? '').startsWith('swing'),
+    );
+    const lo = Math.min(...originals.map(exaggerationOf)),
+      hi = Math.max(...originals.map(exaggerationOf));
+    for (const e of summary.waving.testExaggeration)
+      expect(e < lo || e > hi, `test wave ${e}`).toBe(true);
+    const [spanLo, spanHi] = summary.waving.trainExaggeration;
+    expect(spanHi - spanLo).toBeGreaterThan(1.5 * (hi - lo));
   }, 180_000);
 });
