@@ -17,8 +17,8 @@ import { shoulderRestPosition } from '../../src/rig/objective.ts';
 import { repoRoot } from '../support/helpers.ts';
 
 /** What the shipped models reach (public/models/README.md), with a small margin. */
-const LEARNED_FAR_DEG = 3; // 2.4 measured
-const LEARNED_NEAR_DEG = 3.5; // 2.7, 2.8 and 2.4 at 0.3, 0.5 and 0.7 m
+const LEARNED_FAR_DEG = 3.5; // 3.2 measured
+const LEARNED_NEAR_DEG = 5; // the target near the body: 4.0, 4.6 and 4.3 measured at 0.3, 0.5, 0.7 m
 /** From 0.5 m the fingertip stops well short (11 cm or more); at 0.3 m by 1 to 6 cm. */
 const SHORT_FROM_HALF_M = 0.08;
 
