@@ -3,7 +3,10 @@
 number read from those outputs. Written between markers into a markdown file (docs/results.md).
 
 Run: python -m rlanimate.agent_comparison --agent NAME DIR [--agent NAME DIR ...] [--markdown FILE]
-(DIR holds test.json, seen.json and probe.json; without --markdown the table is printed)
+     [--intro TEXT]
+(DIR holds test.json, seen.json and probe.json; without --markdown the table is printed; the
+block, a heading and the --intro paragraph with the table, survives `rlanimate.report`'s rewrite
+of the file only if written again after it)
 """
 
 from __future__ import annotations
@@ -82,8 +85,14 @@ HEADER = [
 ]
 
 
-def table(agents: list[tuple[str, Path]]) -> str:
-    lines = [BEGIN, "| " + " | ".join(HEADER) + " |", "|" + "---|" * len(HEADER)]
+HEADING = "## Agents side by side, on what a viewer sees"
+
+
+def table(agents: list[tuple[str, Path]], intro: str = "") -> str:
+    lines = [BEGIN, HEADING, ""]
+    if intro:
+        lines += [intro.strip(), ""]
+    lines += ["| " + " | ".join(HEADER) + " |", "|" + "---|" * len(HEADER)]
     for name, folder in agents:
         test, seen, probe = (json.loads((folder / f).read_text()) for f in FILES)
         lines.append("| " + " | ".join(row(name, test, seen, probe)) + " |")
@@ -102,6 +111,7 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--agent", nargs=2, action="append", metavar=("NAME", "DIR"), required=True)
     p.add_argument("--markdown", type=Path, help="write the table between this file's markers")
+    p.add_argument("--intro", default="", help="a paragraph saying what the agents are, above the table")
     args = p.parse_args(argv)
     agents = [(name, Path(folder)) for name, folder in args.agent]
     try:
@@ -111,7 +121,7 @@ def main(argv: list[str] | None = None) -> int:
                     raise ValueError(
                         f"{folder / f}: missing (the output of rlanimate {f.split('.')[0]} --json)"
                     )
-        out = table(agents)
+        out = table(agents, args.intro)
         if args.markdown is None:
             print(out)
         else:
