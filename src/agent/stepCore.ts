@@ -107,6 +107,7 @@ export class StepCore {
       const i = b.rows[b.resets[r]];
       stepper.reset(i, b.starts, r * ACTION_SIZE);
       copy64(this.stances[i], 0, b.stances, r * p, p);
+      this.layers.reset(i);
     }
     // A gesture's condition, at its first step: the row keeps it for the steps after.
     const c = stepper.condition.size;
@@ -148,6 +149,7 @@ export class StepCore {
       gesture,
       b.gestures[o + GESTURE_PROGRESS],
       pose,
+      i,
     );
     if (views) return void this.describe(pose, views.descriptions[k], this.scratch);
     this.describe(pose, this.description, this.scratch);
