@@ -228,6 +228,24 @@ describe('aim correction', () => {
     expect(Math.hypot(...out[39].map((v, c) => v - still[c]))).toBeLessThan(1e-6);
   });
 
+  it("each agent of a pool keeps its own correction: a point corrected beside it leaves another's arm alone", async () => {
+    const first = finger(await pointedPose([0.7, 0.4, 1.6]));
+    const target = offTarget(first.base, first.dir, 8, 1);
+    const together = await loadEdited(curled, { aimCorrection: true, size: 2 });
+    const alone = await loadEdited(curled, { aimCorrection: true, size: 2 });
+    together.agents[0].point({ target, arm: 'left', frames: 20 });
+    together.agents[1].point({ target: [0.6, 0.5, 1.5], arm: 'left', frames: 20 });
+    alone.agents[1].point({ target: [0.6, 0.5, 1.5], arm: 'left', frames: 20 });
+    let aimed = 0;
+    for (let t = 0; t < 20; t++) {
+      await together.step();
+      await alone.step();
+      expect(maxDiff(together.agents[1].pose, alone.agents[1].pose)).toBeLessThan(1e-9);
+      aimed = Math.max(aimed, maxDiff(together.agents[0].pose, together.agents[1].pose));
+    }
+    expect(aimed).toBeGreaterThan(0.01); // the first agent was pointing elsewhere, corrected
+  });
+
   it('the pool shows the corrected finger', async () => {
     // A target 8 degrees off where the tiny agent's finger points: near enough to correct fully.
     const first = finger(await pointedPose([0.7, 0.4, 1.6]));
