@@ -30,7 +30,7 @@ fi
 command -v chromium >/dev/null 2>&1 && chromium --version || true
 
 log "The demo build (dist/web), which the browser tests serve"
-npx vite build --logLevel warn
+bash scripts/build.sh web
 
 log "The package build (dist/lib), which the package's tests pack"
-npm run --silent build:lib
+bash scripts/build.sh lib

@@ -34,8 +34,9 @@ step "ruff" .venv/bin/ruff check training tests/python
 step "ruff format" .venv/bin/ruff format --check training tests/python
 step "tsc" npx tsc --noEmit
 step "import cycles" npm run --silent cycles
-step "vite build" npx vite build --logLevel warn
-step "library build" npm run --silent build:lib
+# Each build is skipped where scripts/setup.sh (or an earlier run) built it from this checkout as it is.
+step "vite build" bash scripts/build.sh web
+step "library build" bash scripts/build.sh lib
 step "vitest" npx vitest run --reporter=default --reporter=junit --outputFile.junit=test-results/vitest.xml
 
 printf '\n== pytest\n'
