@@ -213,8 +213,18 @@ describeNeeding(demoMissing, 'demo in Chromium', () => {
           k ? s + distance(c.joints[`${side}Hand`], gesture[k - 1].joints[`${side}Hand`]) : 0,
         0,
       );
+    // How far each hand gets from where the gesture found it: the other hand sways with the
+    // body (its path over a wave runs to 0.7 m in the clips' styles) but stays near its place.
+    const reach = (side: string) =>
+      Math.max(
+        ...gesture.map((c) => distance(c.joints[`${side}Hand`], gesture[0].joints[`${side}Hand`])),
+      );
+    console.log(
+      `wave, ${style.name}: hands' paths ${travel('Right').toFixed(2)} and ${travel('Left').toFixed(2)} m, farthest ${reach('Right').toFixed(2)} and ${reach('Left').toFixed(2)} m`,
+    );
     expect(travel('Right')).toBeGreaterThan(0.3);
-    expect(travel('Right')).toBeGreaterThan(3 * travel('Left'));
+    expect(travel('Right')).toBeGreaterThan(2 * travel('Left'));
+    expect(reach('Right')).toBeGreaterThan(3 * reach('Left'));
   }, 90_000);
 
   it('idles between gestures, blends a gesture in and out over it, hands back to the idle', async () => {
