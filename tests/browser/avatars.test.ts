@@ -69,8 +69,13 @@ describeNeeding(demoMissing, 'the demo with the avatars people use, in Chromium'
     return (await demo.pointAndMeasure(target, (label) => label === file)).measured;
   }
 
-  /** How far each hand travels over a wave of the right arm. */
-  async function waveTravel(): Promise<{ right: number; left: number }> {
+  /** How far each hand travels over a wave of the right arm, and gets from its place. */
+  async function waveTravel(): Promise<{
+    right: number;
+    left: number;
+    rightReach: number;
+    leftReach: number;
+  }> {
     await waitIdle();
     const from = await currentFrame();
     expect(await page.evaluate(() => (window as any).rlanimateDemo.wave('right'))).toBeNull();
@@ -82,7 +87,17 @@ describeNeeding(demoMissing, 'the demo with the avatars people use, in Chromium'
           k ? s + distance(c.joints[`${side}Hand`], gesture[k - 1].joints[`${side}Hand`]) : 0,
         0,
       );
-    return { right: travel('Right'), left: travel('Left') };
+    // How far each hand gets from where the gesture found it (the other hand sways with the body).
+    const reach = (side: string) =>
+      Math.max(
+        ...gesture.map((c) => distance(c.joints[`${side}Hand`], gesture[0].joints[`${side}Hand`])),
+      );
+    return {
+      right: travel('Right'),
+      left: travel('Left'),
+      rightReach: reach('Right'),
+      leftReach: reach('Left'),
+    };
   }
 
   /**
@@ -116,10 +131,11 @@ describeNeeding(demoMissing, 'the demo with the avatars people use, in Chromium'
     if (wave) {
       const travel = await waveTravel();
       console.log(
-        `${name} waves: right hand ${travel.right.toFixed(2)} m, left ${travel.left.toFixed(2)} m`,
+        `${name} waves: right hand ${travel.right.toFixed(2)} m, left ${travel.left.toFixed(2)} m; farthest ${travel.rightReach.toFixed(2)} and ${travel.leftReach.toFixed(2)} m`,
       );
       expect(travel.right).toBeGreaterThan(0.3);
-      expect(travel.right).toBeGreaterThan(3 * travel.left);
+      expect(travel.right).toBeGreaterThan(2 * travel.left);
+      expect(travel.rightReach).toBeGreaterThan(3 * travel.leftReach);
     }
     expect(errors).toEqual([]);
   }
