@@ -21,7 +21,7 @@ import {
 } from '../support/compressedGlb.ts';
 import { describeNeeding, itNeeding } from '../support/skips.ts';
 import { DemoSession, demoMissing } from './demoPage.ts';
-import { distance, first, type P3 } from './demoProbe.ts';
+import { first, handTravel, type P3 } from './demoProbe.ts';
 
 /** Points in front of the character (it stands at the origin facing +Z): to its left and high, to its right and low. */
 const TARGETS: P3[] = [
@@ -69,35 +69,14 @@ describeNeeding(demoMissing, 'the demo with the avatars people use, in Chromium'
     return (await demo.pointAndMeasure(target, (label) => label === file)).measured;
   }
 
-  /** How far each hand travels over a wave of the right arm, and gets from its place. */
-  async function waveTravel(): Promise<{
-    right: number;
-    left: number;
-    rightReach: number;
-    leftReach: number;
-  }> {
+  /** Each hand over a wave of the right arm: its path and how far it gets from its place. */
+  async function waveTravel() {
     await waitIdle();
     const from = await currentFrame();
     expect(await page.evaluate(() => (window as any).rlanimateDemo.wave('right'))).toBeNull();
     await waitIdle();
     const gesture = first(await framesSince(from));
-    const travel = (side: string) =>
-      gesture.reduce(
-        (s, c, k) =>
-          k ? s + distance(c.joints[`${side}Hand`], gesture[k - 1].joints[`${side}Hand`]) : 0,
-        0,
-      );
-    // How far each hand gets from where the gesture found it (the other hand sways with the body).
-    const reach = (side: string) =>
-      Math.max(
-        ...gesture.map((c) => distance(c.joints[`${side}Hand`], gesture[0].joints[`${side}Hand`])),
-      );
-    return {
-      right: travel('Right'),
-      left: travel('Left'),
-      rightReach: reach('Right'),
-      leftReach: reach('Left'),
-    };
+    return { right: handTravel(gesture, 'Right'), left: handTravel(gesture, 'Left') };
   }
 
   /**
@@ -129,13 +108,13 @@ describeNeeding(demoMissing, 'the demo with the avatars people use, in Chromium'
       expect(miss, `${name} at ${target ?? 'the lamp'}`).toBeLessThanOrEqual(MAX_MISS_DEG);
     }
     if (wave) {
-      const travel = await waveTravel();
+      const { right, left } = await waveTravel();
       console.log(
-        `${name} waves: right hand ${travel.right.toFixed(2)} m, left ${travel.left.toFixed(2)} m; farthest ${travel.rightReach.toFixed(2)} and ${travel.leftReach.toFixed(2)} m`,
+        `${name} waves: right hand ${right.path.toFixed(2)} m, left ${left.path.toFixed(2)} m; farthest ${right.reach.toFixed(2)} and ${left.reach.toFixed(2)} m`,
       );
-      expect(travel.right).toBeGreaterThan(0.3);
-      expect(travel.right).toBeGreaterThan(2 * travel.left);
-      expect(travel.rightReach).toBeGreaterThan(3 * travel.leftReach);
+      expect(right.path).toBeGreaterThan(0.3);
+      expect(right.path).toBeGreaterThan(2 * left.path);
+      expect(right.reach).toBeGreaterThan(3 * left.reach);
     }
     expect(errors).toEqual([]);
   }

@@ -14,6 +14,7 @@ import {
   angleDeg,
   distance,
   first,
+  handTravel,
   largestMoveOf,
   startJump,
   sub,
@@ -207,24 +208,16 @@ describeNeeding(demoMissing, 'demo in Chromium', () => {
     expect(running.length).toBeGreaterThan(3);
     for (const c of running)
       for (let k = 0; k < 8; k++) expect(c.style![k]).toBeCloseTo(style.vector[k], 5);
-    const travel = (side: string) =>
-      gesture.reduce(
-        (s, c, k) =>
-          k ? s + distance(c.joints[`${side}Hand`], gesture[k - 1].joints[`${side}Hand`]) : 0,
-        0,
-      );
-    // How far each hand gets from where the gesture found it: the other hand sways with the
-    // body (its path over a wave runs to 0.7 m in the clips' styles) but stays near its place.
-    const reach = (side: string) =>
-      Math.max(
-        ...gesture.map((c) => distance(c.joints[`${side}Hand`], gesture[0].joints[`${side}Hand`])),
-      );
+    // The other hand sways with the body (its path over a wave runs to 0.7 m in the clips'
+    // styles) but stays near its place.
+    const right = handTravel(gesture, 'Right'),
+      left = handTravel(gesture, 'Left');
     console.log(
-      `wave, ${style.name}: hands' paths ${travel('Right').toFixed(2)} and ${travel('Left').toFixed(2)} m, farthest ${reach('Right').toFixed(2)} and ${reach('Left').toFixed(2)} m`,
+      `wave, ${style.name}: hands' paths ${right.path.toFixed(2)} and ${left.path.toFixed(2)} m, farthest ${right.reach.toFixed(2)} and ${left.reach.toFixed(2)} m`,
     );
-    expect(travel('Right')).toBeGreaterThan(0.3);
-    expect(travel('Right')).toBeGreaterThan(2 * travel('Left'));
-    expect(reach('Right')).toBeGreaterThan(3 * reach('Left'));
+    expect(right.path).toBeGreaterThan(0.3);
+    expect(right.path).toBeGreaterThan(2 * left.path);
+    expect(right.reach).toBeGreaterThan(3 * left.reach);
   }, 90_000);
 
   it('idles between gestures, blends a gesture in and out over it, hands back to the idle', async () => {

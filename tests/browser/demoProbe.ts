@@ -152,3 +152,21 @@ export function startJump(all: ProbedFrame[], from: number): number {
 /** Each drawn frame's first character. */
 export const first = (fs: ProbedFrame[]) =>
   fs.filter((f) => f.characters.length).map((f) => f.characters[0]);
+
+/**
+ * A hand over a gesture's frames: the length of its path, and how far it gets from where the
+ * gesture found it (a hand left at rest sways with the body, so its path grows but not its reach).
+ */
+export function handTravel(
+  gesture: ProbedCharacter[],
+  side: 'Left' | 'Right',
+): { path: number; reach: number } {
+  const at = (k: number) => gesture[k].joints[`${side}Hand`];
+  let path = 0,
+    reach = 0;
+  for (let k = 1; k < gesture.length; k++) {
+    path += distance(at(k), at(k - 1));
+    reach = Math.max(reach, distance(at(k), at(0)));
+  }
+  return { path, reach };
+}
