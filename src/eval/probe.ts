@@ -27,21 +27,19 @@ import {
   wristTravelM,
   type HeadSequence,
 } from '../metrics/index.ts';
-import { bodyTargetProblem } from '../rig/bodyTarget.ts';
 import { createPoseBuffers, fkRig } from '../rig/fk.ts';
-import { shoulderRestPosition, type Arm, type Gesture } from '../rig/objective.ts';
+import type { Arm, Gesture } from '../rig/objective.ts';
+import { DISTANCE_BANDS, drawReachTarget, REACH_RANGES, reachPlace } from '../rig/reachTargets.ts';
 import type { Rig } from '../rig/rig.ts';
 
 /** Azimuth positive towards the pointing arm's own side, about its shoulder's rest position. */
-export const PROBE_RANGES = { azimuth: [-45, 90], elevation: [-60, 75], distance: [0.3, 3] };
+export const PROBE_RANGES = {
+  azimuth: REACH_RANGES.azimuthDeg,
+  elevation: REACH_RANGES.elevationDeg,
+  distance: REACH_RANGES.distanceM,
+};
 export const NEAR_M = 0.7;
-/** The distance bands (metres from the shoulder) the finger's error is reported in. */
-export const DISTANCE_BANDS: [number, number][] = [
-  [0.3, 0.5],
-  [0.5, 0.7],
-  [0.7, 1],
-  [1, 3],
-];
+export { DISTANCE_BANDS } from '../rig/reachTargets.ts';
 /** The most targets a probe takes: each is a portrayal per style, kept in memory. */
 export const MAX_PROBE_TARGETS = 100_000;
 const PROBE_BATCH = 256;
@@ -144,23 +142,12 @@ export function probeTargets(rig: Rig, count: number, seed: number): ProbeTarget
     throw new Error(`targets must be an integer from 1 to ${MAX_PROBE_TARGETS}, not ${count}`);
   const rng = new SeededRandom(seed);
   const out: ProbeTarget[] = [];
-  const [az0, az1] = PROBE_RANGES.azimuth,
-    [el0, el1] = PROBE_RANGES.elevation,
-    [r0, r1] = PROBE_RANGES.distance;
   while (out.length < count) {
     const arm: Arm = out.length % 2 ? 'right' : 'left';
     const own = arm === 'left' ? 1 : -1; // the character's left is +x
-    const az = (rng.uniform(az0, az1) * Math.PI) / 180;
-    const el = (rng.uniform(el0, el1) * Math.PI) / 180;
-    const r = r0 * Math.pow(r1 / r0, rng.uniform(0, 1));
-    const s = shoulderRestPosition(rig, arm);
-    const target: [number, number, number] = [
-      s[0] + own * r * Math.sin(az) * Math.cos(el),
-      s[1] + r * Math.sin(el),
-      s[2] + r * Math.cos(az) * Math.cos(el),
-    ];
-    if (bodyTargetProblem(rig, target)) continue;
-    out.push({ arm, target, distance: r, side: own * target[0] >= 0 ? 'own' : 'across' });
+    const target = drawReachTarget(rig, rng, arm);
+    const { distanceM } = reachPlace(rig, arm, target);
+    out.push({ arm, target, distance: distanceM, side: own * target[0] >= 0 ? 'own' : 'across' });
   }
   return out;
 }

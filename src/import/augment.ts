@@ -1,11 +1,11 @@
 /**
  * Augmentation of real clips on the canonical rig:
  * - mirroring left and right through the rig's symmetry (rig/pose.ts);
- * - re-aiming a pointing clip at a new target: IK (rig/aim.ts) finds the upper-arm rotation
- *   that aims the visible finger (index base to tip, as labels have it) at the apex, and that
- *   rotation is blended in along the clip's own reach profile (how far the index base has
- *   travelled, relative to the apex), so the clip's timing, hold and style stay and only its
- *   direction changes;
+ * - re-aiming a pointing clip at a new target: IK (rig/armReach.ts) turns the arm's joints so
+ *   the visible finger (index base to tip, as labels have it) points at the target at the apex,
+ *   with the fingertip kept short of it (a near target bends the elbow), and that change is
+ *   blended in along the clip's own reach profile (how far the index base has travelled,
+ *   relative to the apex), so the clip's timing, hold and style stay and only its aim changes;
  * - re-scaling a wave: the arm's rotations swing about their mean over the raised phase, and
  *   that swing is scaled, blended in by the same kind of profile; the copy's exaggeration is
  *   measured again on the fixed scale (waveScale.ts). Widened 'outward', only the half of each
@@ -16,7 +16,8 @@ import { makeClip, clipPoses, type Clip } from '../data/clip.ts';
 import { clipPositions } from '../data/clipPositions.ts';
 import { apexFrame, type PositionSequence } from '../metrics/index.ts';
 import { INDEX, SIDE, WRIST } from '../metrics/joints.ts';
-import { aimArm, type AimRay } from '../rig/aim.ts';
+import type { AimRay } from '../rig/aim.ts';
+import { applyReach, reachFor, reachJoints } from '../rig/armReach.ts';
 import type { Arm } from '../rig/objective.ts';
 import { applyFraction, mirrorMap, mirrorPose } from '../rig/pose.ts';
 import { inv, mul, normalize } from '../rig/quat.ts';
@@ -73,18 +74,11 @@ export function reaimClip(
   const x = clipPositions(rig, clip);
   const apex = apexFrame(x, l.arm);
   const profile = reachProfile(x, l.arm, apex);
-  const joint = rig.pointingArm[l.arm];
-  const aimed = Float64Array.from(frames[apex]);
-  const side = l.arm === 'left' ? 'Left' : 'Right';
-  const { errorDeg } = aimArm(rig, aimed, side, joint, target, 40, 0.05, VISIBLE_FINGER);
-  // delta = apex^-1 * aimed, in the joint's own frame.
-  const delta = new Float64Array(4);
-  inv(delta, 0, frames[apex], joint * 4);
-  mul(delta, 0, delta, 0, aimed, joint * 4);
+  const { deltas, errorDeg } = reachFor(rig, frames[apex], l.arm, target);
+  const joints = reachJoints(rig, l.arm);
   const out = frames.map((f, t) => {
-    const g = Float64Array.from(f);
-    applyFraction(g, joint * 4, f, joint * 4, delta, 0, profile[t]);
-    normalize(g, joint * 4, g, joint * 4);
+    const g = new Float64Array(f.length);
+    applyReach(joints, f, deltas, g, profile[t]);
     return g;
   });
   return {

@@ -7,16 +7,26 @@
  * Public Mixamo folders hold the same animation many times over, so the batch's groups of
  * near-copies (nearCopies.ts) are used whole: in the test set or in training, never both.
  * Flagged clips (flags.ts) are left out unless `keepFlagged`. Training then takes each
- * remaining group once per arm (mirroring), and fills up to 50 with re-aimed points (new targets)
- * and re-scaled waves (exaggerations inside the training range).
+ * remaining group once per arm (mirroring), and fills up to 50 with re-aimed points (new targets
+ * anywhere a user can click without a turn, near ones with the elbow bent: rig/reachTargets.ts)
+ * and re-scaled waves (wider and narrower swings).
  */
-import { clipFingertips, type Clip } from '../data/clip.ts';
+import { clipFingertips, clipPoses, type Clip } from '../data/clip.ts';
 import { clipPositions } from '../data/clipPositions.ts';
 import type { Dataset } from '../data/dataset.ts';
-import { drawTarget } from '../data/procedural/generate.ts';
 import { SeededRandom } from '../data/random.ts';
-import { apexFrame, fingerErrorDeg, toTipSequence, waveSwings } from '../metrics/index.ts';
-import type { Arm } from '../rig/objective.ts';
+import { headSequence } from '../eval/probe.ts';
+import {
+  apexFrame,
+  fingerErrorDeg,
+  handHeadPenetrationM,
+  toTipSequence,
+  torsoPenetrationM,
+  waveSwings,
+} from '../metrics/index.ts';
+import { REACH_MIN_GAP_M } from '../rig/armReach.ts';
+import { shoulderRestPosition, type Arm } from '../rig/objective.ts';
+import { DISTANCE_BANDS, drawReachTarget, reachPlace } from '../rig/reachTargets.ts';
 import type { Rig } from '../rig/rig.ts';
 import { mirrorClip, reaimClip, rescaleWave } from './augment.ts';
 import { WAVE_MIN_REVERSALS, type ClipFlag } from './flags.ts';
@@ -24,16 +34,33 @@ import { nearCopyReport, type BatchResult } from './importBatch.ts';
 import type { ImportedClip } from './importFile.ts';
 
 const PER_TYPE = 50;
-/** Re-aimed targets: the procedural hemisphere, from arm's length (IK moves only the upper arm). */
-export const REAIM_RANGES = { azimuth: [-80, 80], elevation: [-30, 60], distance: [1, 3] };
-/** Most a re-aimed clip's visible finger may miss its new target by at the apex, degrees. */
-export const REAIM_MAX_ERROR_DEG = 5;
+/** Most a re-aimed clip's visible finger may miss its new target by at the hold, degrees. */
+export const REAIM_MAX_ERROR_DEG = 2;
+/** Most a re-aimed arm may go into the torso, or a hand into the head, metres. */
+export const REAIM_MAX_PENETRATION_M = 0.01;
 /** The factors waves are re-scaled by, as natural logs: 0.4 to 2.2 times the swing. */
 export const WAVE_RESCALE_LOG_RANGE: [number, number] = [Math.log(0.4), Math.log(2.2)];
 
 export interface ImportedDatasetOptions {
   /** Use flagged clips too (by default they are left out). */
   keepFlagged?: boolean;
+}
+
+/** Where a re-aimed clip points, and how its hand stops short. */
+export interface ReaimRecord {
+  clip: string;
+  arm: Arm;
+  /** From the pointing shoulder's rest position (rig/reachTargets.ts). */
+  distanceM: number;
+  azimuthDeg: number;
+  elevationDeg: number;
+  /** Whether the target is across the body's midline from the pointing arm. */
+  side: 'own' | 'across';
+  /** The fingertip's least distance from the target over the clip, metres. */
+  fingertipShortM: number;
+  /** The fingertip's distance from the line from the shoulder to the target, at the apex. */
+  offLineM: number;
+  fingerErrorDeg: number;
 }
 
 export interface ImportedDatasetReport {
@@ -47,6 +74,10 @@ export interface ImportedDatasetReport {
     mirrored: number;
     reaimed: number;
     reaimTries: number;
+    /** Re-aimed clips per distance band ('0.3-0.5' m and so on) and per side. */
+    reaimBands: Record<string, number>;
+    reaimSides: { own: number; across: number };
+    reaims: ReaimRecord[];
     rescaled: number;
     rescaleTries: number;
   };
@@ -63,6 +94,58 @@ function shuffled<T>(rng: SeededRandom, xs: T[]): T[] {
 
 function onArm(rig: Rig, clip: Clip, arm: Arm, name: string): Clip {
   return clip.label.arm === arm ? { ...clip, name } : mirrorClip(rig, clip, name);
+}
+
+/**
+ * A re-aimed clip's record where it is one to train on, or null: its apex where the base's is
+ * (within a frame), the visible finger on the target at the hold, the fingertip never within
+ * REACH_MIN_GAP_M of it, and no arm in the torso or hand in the head.
+ */
+function acceptedReaim(
+  rig: Rig,
+  clip: Clip,
+  target: [number, number, number],
+  baseApex: number,
+): ReaimRecord | null {
+  const arm = clip.label.arm;
+  const x = clipPositions(rig, clip);
+  const apex = apexFrame(x, arm);
+  if (Math.abs(apex - baseApex) > 1) return null;
+  const tipsByFrame = clipFingertips(rig, clip);
+  const tips = toTipSequence(tipsByFrame, clip.name);
+  const error = fingerErrorDeg(x, tips, target, arm);
+  if (!(error <= REAIM_MAX_ERROR_DEG)) return null;
+  const side = arm === 'left' ? 0 : 1;
+  const gap = (t: number) =>
+    Math.hypot(...[0, 1, 2].map((c) => target[c] - tipsByFrame[t][side][c]));
+  const fingertipShortM = Math.min(...tipsByFrame.map((_, t) => gap(t)));
+  if (fingertipShortM < REACH_MIN_GAP_M) return null;
+  const head = headSequence(rig, clipPoses(rig, clip, clip.name));
+  if (
+    torsoPenetrationM(x) > REAIM_MAX_PENETRATION_M ||
+    handHeadPenetrationM(x, tips, head) > REAIM_MAX_PENETRATION_M
+  )
+    return null;
+  const place = reachPlace(rig, arm, target);
+  // The fingertip's distance from the shoulder-to-target line at the apex.
+  const s = shoulderRestPosition(rig, arm);
+  const u = [0, 1, 2].map((c) => (target[c] - s[c]) / place.distanceM);
+  const w = [0, 1, 2].map((c) => tipsByFrame[apex][side][c] - s[c]);
+  const along = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
+  const offLineM = Math.hypot(...[0, 1, 2].map((c) => w[c] - along * u[c]));
+  const own = arm === 'left' ? 1 : -1;
+  const round = (v: number, digits: number) => Math.round(v * 10 ** digits) / 10 ** digits;
+  return {
+    clip: clip.name,
+    arm,
+    distanceM: round(place.distanceM, 3),
+    azimuthDeg: round(place.azimuthDeg, 1),
+    elevationDeg: round(place.elevationDeg, 1),
+    side: own * target[0] >= 0 ? 'own' : 'across',
+    fingertipShortM: round(fingertipShortM, 3),
+    offLineM: round(offLineM, 3),
+    fingerErrorDeg: round(error, 2),
+  };
 }
 
 export function importedDataset(
@@ -91,7 +174,16 @@ export function importedDataset(
   };
   need(pointGroups, 'pointing', 7);
   need(waveGroups, 'waving', 5);
-  const augmentation = { mirrored: 0, reaimed: 0, reaimTries: 0, rescaled: 0, rescaleTries: 0 };
+  const augmentation: ImportedDatasetReport['augmentation'] = {
+    mirrored: 0,
+    reaimed: 0,
+    reaimTries: 0,
+    reaimBands: Object.fromEntries(DISTANCE_BANDS.map(([lo, hi]) => [`${lo}-${hi}`, 0])),
+    reaimSides: { own: 0, across: 0 },
+    reaims: [],
+    rescaled: 0,
+    rescaleTries: 0,
+  };
   const arms: Arm[] = ['left', 'right'];
   const test: Clip[] = [];
 
@@ -135,16 +227,18 @@ export function importedDataset(
     const baseApex = apexFrame(clipPositions(rig, base), arm);
     for (let attempt = 0; attempt < 20; attempt++) {
       augmentation.reaimTries++;
-      const target = drawTarget(rig, rng, arm, REAIM_RANGES);
+      const target = drawReachTarget(rig, rng, arm);
       const { clip } = reaimClip(rig, base, target, `${base.name}-aim${k}`);
-      const x = clipPositions(rig, clip);
-      const ok =
-        Math.abs(apexFrame(x, arm) - baseApex) <= 1 &&
-        fingerErrorDeg(x, toTipSequence(clipFingertips(rig, clip), clip.name), target, arm) <=
-          REAIM_MAX_ERROR_DEG;
-      if (ok) {
+      const record = acceptedReaim(rig, clip, target, baseApex);
+      if (record) {
         points.push(clip);
         augmentation.reaimed++;
+        augmentation.reaims.push(record);
+        const band = DISTANCE_BANDS.find(
+          ([lo, hi]) => record.distanceM >= lo && record.distanceM <= hi,
+        );
+        if (band) augmentation.reaimBands[`${band[0]}-${band[1]}`]++;
+        augmentation.reaimSides[record.side]++;
         break;
       }
     }
@@ -159,11 +253,16 @@ export function importedDataset(
     mirroredPair(g[0].clip, `wave-${g[0].clip.name}`),
   );
   const waves = shuffled(rng, waveBase).slice(0, PER_TYPE);
+  // The factors are stratified over the range (copy k draws from the k-th of equal slices), so
+  // the whole range is covered whatever the draws, and each base (taken in turn) spans it.
+  const copies = PER_TYPE - waves.length;
+  const [logLo, logHi] = WAVE_RESCALE_LOG_RANGE;
   for (let k = 0; waves.length < PER_TYPE; k++) {
     const base = waveBase[k % waveBase.length];
     for (let attempt = 0; attempt < 20; attempt++) {
       augmentation.rescaleTries++;
-      const factor = Math.round(Math.exp(rng.uniform(...WAVE_RESCALE_LOG_RANGE)) * 100) / 100;
+      const q = ((k % copies) + rng.uniform(0, 1)) / copies;
+      const factor = Math.round(Math.exp(logLo + q * (logHi - logLo)) * 100) / 100;
       const clip = rescaleWave(rig, base, factor, `${base.name}-x${factor}`, 'outward');
       // A copy must still be a wave: a large factor can carry the forearm out of its raise.
       const swings = waveSwings(clipPositions(rig, clip), clip.label.arm).reversals;

@@ -22,7 +22,8 @@ import {
   waveExaggeration,
   waveMeasure,
 } from '../../src/import/waveScale.ts';
-import { importedDataset } from '../../src/import/importedDataset.ts';
+import { REAIM_MAX_ERROR_DEG, importedDataset } from '../../src/import/importedDataset.ts';
+import { REACH_MIN_GAP_M } from '../../src/rig/armReach.ts';
 import { blendPoses } from '../../src/rig/pose.ts';
 import { angleBetween } from '../../src/rig/quat.ts';
 import { fingerErrorDeg, toTipSequence } from '../../src/metrics/index.ts';
@@ -336,5 +337,17 @@ describeNeeding(clipsMissing, 'real Mixamo clips (../shared/mixamo)', () => {
       expect(e < lo || e > hi, `test wave ${e}`).toBe(true);
     const [spanLo, spanHi] = summary.waving.trainExaggeration;
     expect(spanHi - spanLo).toBeGreaterThan(1.5 * (hi - lo));
+    // Re-aims cover the reachable space, near and across the body: each recorded with where it
+    // points, the finger on the target and the fingertip short of it at every frame.
+    const { reaims, reaimBands, reaimSides } = summary.import.augmentation;
+    expect(reaims.length).toBe(summary.import.augmentation.reaimed);
+    expect(reaimBands['0.3-0.5'] + reaimBands['0.5-0.7']).toBeGreaterThanOrEqual(5);
+    expect(reaimSides.across).toBeGreaterThanOrEqual(5);
+    for (const r of reaims) {
+      expect(r.fingertipShortM, r.clip).toBeGreaterThanOrEqual(REACH_MIN_GAP_M);
+      expect(r.fingerErrorDeg, r.clip).toBeLessThanOrEqual(REAIM_MAX_ERROR_DEG);
+      expect(r.distanceM, r.clip).toBeGreaterThanOrEqual(0.3);
+      expect(clip(`clips/${r.clip}.json`).label.target, r.clip).toHaveLength(3);
+    }
   }, 180_000);
 });

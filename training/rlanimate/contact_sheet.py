@@ -1,5 +1,6 @@
 """A contact sheet of key poses: stick figures (front and side views) at the start, apex and
-end of each of a dataset's clips.
+end of each of a dataset's clips. For an imported training split: some pointing clips as
+imported, the re-aims at the nearest targets (where the elbow bends), and some waves.
 
 Run: python -m rlanimate.contact_sheet data/NAME [--split train|test ...] [--out FILE.png] [--limit N]
 """
@@ -73,6 +74,14 @@ def draw(ax, rig: Rig, pos: torch.Tensor, view: str, target=None) -> None:
     ax.axis("off")
 
 
+def _reach(rig: Rig, clip: Clip) -> float:
+    """A pointing clip's target distance from the pointing shoulder's rest position, metres."""
+    from .objective import shoulder_rest_position
+
+    s = shoulder_rest_position(rig, clip.label["arm"])
+    return float((torch.tensor(clip.label["target"], dtype=s.dtype) - s).norm())
+
+
 def contact_sheet(
     root: Path, out: Path, limit: int = 12, split: str = "train", data: Dataset | None = None
 ) -> Path:
@@ -81,7 +90,11 @@ def contact_sheet(
     if split == "test":
         clips = data.test[:limit]
     elif len(data.train) > 50:
-        clips = data.train[: limit // 2] + data.train[50 : 50 + limit // 2]
+        points, waves = data.train[:50], data.train[50:]
+        reaims = [c for c in points if c.provenance.get("augmentation", "").startswith("re-aim")]
+        near = sorted(reaims, key=lambda c: _reach(rig, c))[: limit // 3]
+        own = [c for c in points if c not in reaims][: limit // 3]
+        clips = own + near + waves[: limit - len(own) - len(near)]
     else:
         clips = data.train[:limit]
     fig, axes = plt.subplots(len(clips), 4, figsize=(8, 2.2 * len(clips)))
@@ -102,7 +115,7 @@ def contact_sheet(
             draw(ax, rig, pos[frame], view, target)
             ax.set_title(f"{clip.name} {title}" if title == "start" else title, fontsize=7)
         label = (
-            f"target {[round(v, 2) for v in target]}"
+            f"target {[round(v, 2) for v in target]}, {_reach(rig, clip):.2f} m from the shoulder"
             if target
             else f"exaggeration {clip.label['exaggeration']:.2f}"
         )

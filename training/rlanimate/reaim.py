@@ -1,7 +1,8 @@
 """Re-aiming a pointing clip at any target a person could point at, for training: the apex pose
 is turned so the visible finger (index base to tip) points at the target, with the fingertip
-kept at least GAP_M short of it (a near target bends the elbow), and that change is blended in
-along the clip's own reach profile, so its timing, hold and style stay.
+kept GAP_M short of it (a near target bends the elbow; no frame nearer than MIN_GAP_M), and
+that change is blended in along the clip's own reach profile, so its timing, hold and style
+stay.
 
 The apex pose is found by damped Gauss-Newton on the log-map deltas of the arm's joints through
 FK: the chain is short and the residuals smooth, so a dozen steps reach well under a degree, and
@@ -20,7 +21,8 @@ from .fk import fk
 from .rig import Rig
 
 ARM_JOINTS = ("Arm", "ForeArm", "Hand")
-GAP_M = 0.08  # the fingertip stops at least this far from the target
+GAP_M = 0.1  # the gap the solver keeps between the fingertip and the target
+MIN_GAP_M = 0.08  # the least gap a re-aimed clip may leave at any frame (never through it)
 STEPS = 20
 MAX_STEP = 0.3  # radians
 TOLERANCE_DEG = 2.0
@@ -123,6 +125,9 @@ def reaimed(rig: Rig, clip: Clip, target: torch.Tensor, name: str) -> Clip | Non
         :, [rig.index("LeftHandIndex4"), rig.index("RightHandIndex4")]
     ]
     if metrics.finger_error_deg(x, tips.numpy(), target.numpy(), arm) > TOLERANCE_DEG:
+        return None
+    tip = tips[:, 0 if arm == "left" else 1]
+    if float((tip - target).norm(dim=-1).min()) < MIN_GAP_M:
         return None
     return out
 

@@ -1,6 +1,7 @@
 """How far apart an agent's styles move, measured on its own portrayals, and what each looks
 like in words: the export merges near-identical styles in the list it offers (each keeps its
-vector; a merged one names the style it is shown as) and labels each for a person to read.
+vector; a merged one names the style it is shown as) and labels each for a person to read, the
+offered styles whose words match told apart by the measure they differ most in.
 
 Distance: each style portrays the same objectives from the rest stance (points at STYLE_TARGETS
 targets drawn over the reachable range, both arms; waves at exaggerations 0, 0.5 and 1, both
@@ -131,6 +132,98 @@ def wave_words(x: np.ndarray, arm: str) -> list[str]:
     ]
 
 
+# The measures that tell apart styles whose words match, with the word for each end: per
+# gesture, what a viewer sees differ between two points or two waves of the same kind.
+POINT_FEATURES = {
+    "tempo": ("quick reach", "slow reach"),
+    "bend": ("forearm reaching out", "forearm folded in"),
+    "elbow": ("elbow low", "elbow raised"),
+    "reach": ("hand kept close", "hand far out"),
+}
+WAVE_FEATURES = {
+    "swing": ("small swing", "wide swing"),
+    "speed": ("slow wave", "brisk wave"),
+    "elbow": ("elbow low", "elbow raised"),
+}
+
+
+def point_features(xs: list[np.ndarray], arms: list[str]) -> dict[str, float]:
+    """Means over a style's portrayals of the shared points, at each one's apex: when the apex
+    comes (share of the gesture), the elbow's bend (degrees), the elbow's height over the
+    shoulder and the fingertip's distance from it (metres)."""
+    rows = []
+    for x, arm in zip(xs, arms, strict=True):
+        t, s = apex_frame(x, arm), SIDE[arm]
+        shoulder, elbow, wrist = x[t, s + 1], x[t, s + ELBOW], x[t, s + WRIST]
+        rows.append(
+            (
+                t / max(len(x) - 1, 1),
+                _angle_deg(elbow - shoulder, wrist - elbow),
+                float(elbow[1] - shoulder[1]),
+                float(np.linalg.norm(x[t, s + INDEX] - shoulder)),
+            )
+        )
+    return dict(zip(POINT_FEATURES, np.mean(rows, axis=0).tolist(), strict=True))
+
+
+def wave_features(xs: list[np.ndarray], arms: list[str]) -> dict[str, float]:
+    """Means over a style's portrayals of the shared waves, over the frames with the hand up:
+    the wrist's side-to-side spread and speed, and the elbow's height over the shoulder."""
+    rows = []
+    for x, arm in zip(xs, arms, strict=True):
+        s = SIDE[arm]
+        up = x[:, s + INDEX, 1] > x[:, s + ELBOW, 1]
+        if up.sum() < 2:
+            rows.append((0.0, 0.0, float(np.mean(x[:, s + ELBOW, 1] - x[:, s + 1, 1]))))
+            continue
+        wrist = x[up, s + WRIST, 0]
+        rows.append(
+            (
+                float(wrist.std()),
+                float(np.abs(np.diff(wrist)).mean()),
+                float(np.mean(x[up, s + ELBOW, 1] - x[up, s + 1, 1])),
+            )
+        )
+    return dict(zip(WAVE_FEATURES, np.mean(rows, axis=0).tolist(), strict=True))
+
+
+def distinct_labels(
+    labels: dict[str, str], features: dict[str, dict[str, float]], words: dict[str, tuple[str, str]]
+) -> dict[str, str]:
+    """`labels` with the styles that share one told apart: each gets the word of the measure in
+    which it stands out most from the others sharing its label (in standard deviations of that
+    group), the most distinct style choosing first, never a label already given."""
+    out = dict(labels)
+    groups: dict[str, list[str]] = {}
+    for name, label in labels.items():
+        groups.setdefault(label, []).append(name)
+    for label, names in groups.items():
+        if len(names) < 2:
+            continue
+        z = {}
+        for f in words:
+            v = np.array([features[n][f] for n in names])
+            z[f] = (v - v.mean()) / max(float(v.std()), 1e-9)
+        # Each style's words, the end of the measure it leans to first, by how far it leans;
+        # the other ends after them, so that even styles alike in every measure differ.
+        options = {
+            n: sorted(
+                [(abs(float(z[f][i])), words[f][int(z[f][i] > 0)]) for f in words]
+                + [(-abs(float(z[f][i])), words[f][int(z[f][i] <= 0)]) for f in words],
+                reverse=True,
+            )
+            for i, n in enumerate(names)
+        }
+        taken = set(out.values())
+        for n in sorted(names, key=lambda n: -options[n][0][0]):
+            choice = next(
+                (f"{label}, {w}" for _, w in options[n] if f"{label}, {w}" not in taken), f"{label} ({n})"
+            )
+            out[n] = choice
+            taken.add(choice)
+    return out
+
+
 def animation_name(style: str) -> str:
     """The Mixamo animation a style came from, from its group name ('angry-point-1-ba5e58bc')."""
     words = [w for w in style.split("-")[:-1] if not w.isdigit()]
@@ -148,9 +241,19 @@ def style_report(run: TrainedRun, frames: dict[str, int], clips_per_style: dict[
         clips, portrayals = style_portrayals(run, kind, frames[kind])
         d = distances_cm(portrayals)
         distances.update(d)
-        shown_as.update(merged(d, clips_per_style))
+        merges = merged(d, clips_per_style)
+        shown_as.update(merges)
+        mine, features = {}, {}
+        arms = [c.label["arm"] for c in clips]
         for name, xs in portrayals.items():
             describe = point_words if kind == "point" else wave_words
             words = describe(xs[-1], clips[-1].label["arm"])
-            labels[name] = f"{animation_name(name)}: {', '.join(words)}"
+            mine[name] = f"{animation_name(name)}: {', '.join(words)}"
+            measure = point_features if kind == "point" else wave_features
+            features[name] = measure(xs, arms)
+        # The styles a list offers are told apart; a merged one keeps its own words.
+        offered = {n: label for n, label in mine.items() if n not in merges}
+        words = POINT_FEATURES if kind == "point" else WAVE_FEATURES
+        labels.update(mine)
+        labels.update(distinct_labels(offered, features, words))
     return {"labels": labels, "distancesCm": distances, "shownAs": shown_as, "sameStyleCm": SAME_STYLE_CM}
