@@ -12,12 +12,19 @@
  *   swing that carries the wrist away from the body's midline grows, so a bigger wave goes away
  *   from the face, as people exaggerate one.
  */
-import { makeClip, clipPoses, type Clip } from '../data/clip.ts';
+import { makeClip, clipFingertips, clipPoses, type Clip } from '../data/clip.ts';
 import { clipPositions } from '../data/clipPositions.ts';
 import { apexFrame, type PositionSequence } from '../metrics/index.ts';
 import { INDEX, SIDE, WRIST } from '../metrics/joints.ts';
 import type { AimRay } from '../rig/aim.ts';
-import { applyReach, reachFor, reachJoints } from '../rig/armReach.ts';
+import {
+  REACH_GAP_M,
+  REACH_MAX_ERROR_DEG,
+  REACH_MIN_GAP_M,
+  applyReach,
+  reachFor,
+  reachJoints,
+} from '../rig/armReach.ts';
 import type { Arm } from '../rig/objective.ts';
 import { applyFraction, mirrorMap, mirrorPose } from '../rig/pose.ts';
 import { inv, mul, normalize } from '../rig/quat.ts';
@@ -60,8 +67,18 @@ export interface Reaimed {
   clip: Clip;
   /** IK's remaining error at the apex, degrees. */
   errorDeg: number;
+  /** The fingertip's least distance from the target over the clip, metres. */
+  nearestM: number;
 }
 
+/** How many times a re-aim's reach is solved, the gap widened each time the motion comes too near. */
+export const REACH_PASSES = 3;
+
+/**
+ * The pointing clip re-aimed at `target`. Where the motion comes nearer a near target than
+ * REACH_MIN_GAP_M (the reach's path or the hold's drift, not only the apex), the reach is solved
+ * again, up to REACH_PASSES times, with the gap widened by the shortfall (as reaim.py does).
+ */
 export function reaimClip(
   rig: Rig,
   clip: Clip,
@@ -74,26 +91,29 @@ export function reaimClip(
   const x = clipPositions(rig, clip);
   const apex = apexFrame(x, l.arm);
   const profile = reachProfile(x, l.arm, apex);
-  const { deltas, errorDeg } = reachFor(rig, frames[apex], l.arm, target);
   const joints = reachJoints(rig, l.arm);
-  const out = frames.map((f, t) => {
-    const g = new Float64Array(f.length);
-    applyReach(joints, f, deltas, g, profile[t]);
-    return g;
-  });
-  return {
-    clip: makeClip(
-      rig,
-      name,
-      out,
-      { ...l, target },
-      {
-        ...clip.provenance,
-        augmentation: `re-aim of ${clip.name}`,
-      },
-    ),
-    errorDeg,
-  };
+  const provenance = { ...clip.provenance, augmentation: `re-aim of ${clip.name}` };
+  let gap = REACH_GAP_M;
+  let result!: Reaimed;
+  for (let pass = 0; pass < REACH_PASSES; pass++) {
+    const { deltas, errorDeg } = reachFor(rig, frames[apex], l.arm, target, gap);
+    const out = frames.map((f, t) => {
+      const g = new Float64Array(f.length);
+      applyReach(joints, f, deltas, g, profile[t]);
+      return g;
+    });
+    const reaimed = makeClip(rig, name, out, { ...l, target }, provenance);
+    const side = l.arm === 'left' ? 0 : 1;
+    const nearestM = Math.min(
+      ...clipFingertips(rig, reaimed).map((tips) =>
+        Math.hypot(...[0, 1, 2].map((c) => tips[side][c] - target[c])),
+      ),
+    );
+    result = { clip: reaimed, errorDeg, nearestM };
+    if (errorDeg > REACH_MAX_ERROR_DEG || nearestM >= REACH_MIN_GAP_M) break;
+    gap += REACH_GAP_M - nearestM;
+  }
+  return result;
 }
 
 /** The chain whose swing a wave re-scale scales. */

@@ -24,7 +24,7 @@ import {
   torsoPenetrationM,
   waveSwings,
 } from '../metrics/index.ts';
-import { REACH_MIN_GAP_M } from '../rig/armReach.ts';
+import { REACH_MAX_ERROR_DEG, REACH_MIN_GAP_M } from '../rig/armReach.ts';
 import { shoulderRestPosition, type Arm } from '../rig/objective.ts';
 import { DISTANCE_BANDS, drawReachTarget, reachPlace } from '../rig/reachTargets.ts';
 import type { Rig } from '../rig/rig.ts';
@@ -35,7 +35,7 @@ import type { ImportedClip } from './importFile.ts';
 
 const PER_TYPE = 50;
 /** Most a re-aimed clip's visible finger may miss its new target by at the hold, degrees. */
-export const REAIM_MAX_ERROR_DEG = 2;
+export const REAIM_MAX_ERROR_DEG = REACH_MAX_ERROR_DEG;
 /** Most a re-aimed arm may go into the torso, or a hand into the head, metres. */
 export const REAIM_MAX_PENETRATION_M = 0.01;
 /** The factors waves are re-scaled by, as natural logs: 0.4 to 2.2 times the swing. */
@@ -106,6 +106,7 @@ function acceptedReaim(
   clip: Clip,
   target: [number, number, number],
   baseApex: number,
+  fingertipShortM: number,
 ): ReaimRecord | null {
   const arm = clip.label.arm;
   const x = clipPositions(rig, clip);
@@ -115,10 +116,6 @@ function acceptedReaim(
   const tips = toTipSequence(tipsByFrame, clip.name);
   const error = fingerErrorDeg(x, tips, target, arm);
   if (!(error <= REAIM_MAX_ERROR_DEG)) return null;
-  const side = arm === 'left' ? 0 : 1;
-  const gap = (t: number) =>
-    Math.hypot(...[0, 1, 2].map((c) => target[c] - tipsByFrame[t][side][c]));
-  const fingertipShortM = Math.min(...tipsByFrame.map((_, t) => gap(t)));
   if (fingertipShortM < REACH_MIN_GAP_M) return null;
   const head = headSequence(rig, clipPoses(rig, clip, clip.name));
   if (
@@ -128,6 +125,7 @@ function acceptedReaim(
     return null;
   const place = reachPlace(rig, arm, target);
   // The fingertip's distance from the shoulder-to-target line at the apex.
+  const side = arm === 'left' ? 0 : 1;
   const s = shoulderRestPosition(rig, arm);
   const u = [0, 1, 2].map((c) => (target[c] - s[c]) / place.distanceM);
   const w = [0, 1, 2].map((c) => tipsByFrame[apex][side][c] - s[c]);
@@ -228,8 +226,8 @@ export function importedDataset(
     for (let attempt = 0; attempt < 20; attempt++) {
       augmentation.reaimTries++;
       const target = drawReachTarget(rig, rng, arm);
-      const { clip } = reaimClip(rig, base, target, `${base.name}-aim${k}`);
-      const record = acceptedReaim(rig, clip, target, baseApex);
+      const { clip, nearestM } = reaimClip(rig, base, target, `${base.name}-aim${k}`);
+      const record = acceptedReaim(rig, clip, target, baseApex, nearestM);
       if (record) {
         points.push(clip);
         augmentation.reaimed++;

@@ -20,6 +20,8 @@ export const REACH_JOINTS = ['Arm', 'ForeArm', 'Hand'] as const;
 export const REACH_GAP_M = 0.1;
 /** The least gap a re-aimed clip may leave at any frame: the hand stops short, never through. */
 export const REACH_MIN_GAP_M = 0.08;
+/** Most a re-aimed clip's visible finger may miss its target by, degrees. */
+export const REACH_MAX_ERROR_DEG = 2;
 const STEPS = 20;
 const MAX_STEP = 0.3; // radians
 const EPS = 1e-5;
@@ -81,6 +83,7 @@ function residuals(
   deltas: Float64Array,
   trial: Float64Array,
   buffers: PoseBuffers,
+  gapM: number,
   out: Float64Array,
 ): void {
   applyReach(c.joints, pose, deltas, trial);
@@ -92,7 +95,7 @@ function residuals(
   const toTarget = unit([target[0] - base[0], target[1] - base[1], target[2] - base[2]]);
   for (let k = 0; k < 3; k++) out[k] = finger[k] - toTarget[k];
   const gap = Math.hypot(target[0] - tip[0], target[1] - tip[1], target[2] - tip[2]);
-  out[3] = SHORT_WEIGHT * Math.max(0, REACH_GAP_M - gap);
+  out[3] = SHORT_WEIGHT * Math.max(0, gapM - gap);
   for (let k = 0; k < N; k++) out[4 + k] = PULL * deltas[k];
 }
 
@@ -128,12 +131,16 @@ function solve(a: Float64Array, b: Float64Array, n: number): Float64Array {
 
 const dot = (a: Float64Array) => a.reduce((s, v) => s + v * v, 0);
 
-/** The deltas that aim `pose`'s visible finger of `arm` at `target` (root frame, metres). */
+/**
+ * The deltas that aim `pose`'s visible finger of `arm` at `target` (root frame, metres), the
+ * fingertip `gapM` short of it.
+ */
 export function reachFor(
   rig: Rig,
   pose: Float64Array,
   arm: Arm,
   target: ArrayLike<number>,
+  gapM = REACH_GAP_M,
 ): ArmReach {
   const c = chainOf(rig, arm);
   const buffers = createPoseBuffers(rig.joints.length);
@@ -168,11 +175,11 @@ export function reachFor(
   const probe = new Float64Array(N);
   let damping = 1e-3;
   for (let it = 0; it < STEPS; it++) {
-    residuals(rig, c, pose, target, delta, trial, buffers, r0);
+    residuals(rig, c, pose, target, delta, trial, buffers, gapM, r0);
     for (let k = 0; k < N; k++) {
       probe.set(delta);
       probe[k] += EPS;
-      residuals(rig, c, pose, target, probe, trial, buffers, rk);
+      residuals(rig, c, pose, target, probe, trial, buffers, gapM, rk);
       for (let i = 0; i < rows; i++) jac[i * N + k] = (rk[i] - r0[i]) / EPS;
     }
     const cost = dot(r0);
@@ -196,7 +203,7 @@ export function reachFor(
       const scale = Math.min(1, MAX_STEP / Math.max(norm, 1e-12));
       for (let m = 0; m < N; m++) step[m] *= scale;
       const next = Float64Array.from(delta, (d, m) => d + step[m]);
-      residuals(rig, c, pose, target, next, trial, buffers, rk);
+      residuals(rig, c, pose, target, next, trial, buffers, gapM, rk);
       if (dot(rk) < cost) {
         delta = next;
         damping = Math.max(damping / 3, 1e-6);

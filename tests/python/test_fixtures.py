@@ -266,6 +266,7 @@ def test_reach_fixture_is_this_sides_solver():
 
     fx = load_fixture("reach.json")
     assert fx["rigSha256"] == RIG.sha256 and fx["gapM"] == reaim.GAP_M and fx["minGapM"] == reaim.MIN_GAP_M
+    assert fx["maxErrorDeg"] == reaim.TOLERANCE_DEG and fx["passes"] == reaim.REACH_PASSES
     assert tuple(fx["distanceM"]) == reaim.DISTANCE_M and tuple(fx["azimuthDeg"]) == reaim.AZIMUTH_DEG
     assert tuple(fx["elevationDeg"]) == reaim.ELEVATION_DEG and tuple(fx["joints"]) == reaim.ARM_JOINTS
     for c in fx["cases"]:

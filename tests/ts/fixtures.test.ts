@@ -15,7 +15,14 @@ import {
   poseFromAction,
   shoulderRestPosition,
 } from '../../src/rig/index.ts';
-import { REACH_GAP_M, REACH_JOINTS, REACH_MIN_GAP_M, reachFor } from '../../src/rig/armReach.ts';
+import { REACH_PASSES } from '../../src/import/augment.ts';
+import {
+  REACH_GAP_M,
+  REACH_JOINTS,
+  REACH_MAX_ERROR_DEG,
+  REACH_MIN_GAP_M,
+  reachFor,
+} from '../../src/rig/armReach.ts';
 import { mirrorMap, mirrorPose } from '../../src/rig/pose.ts';
 import { REACH_RANGES } from '../../src/rig/reachTargets.ts';
 import { angleBetween, exp } from '../../src/rig/quat.ts';
@@ -321,6 +328,8 @@ describe('reach.json', () => {
     expect(fx.joints).toEqual([...REACH_JOINTS]);
     expect(fx.gapM).toBe(REACH_GAP_M);
     expect(fx.minGapM).toBe(REACH_MIN_GAP_M);
+    expect(fx.maxErrorDeg).toBe(REACH_MAX_ERROR_DEG);
+    expect(fx.passes).toBe(REACH_PASSES);
     expect(fx.azimuthDeg).toEqual([...REACH_RANGES.azimuthDeg]);
     expect(fx.elevationDeg).toEqual([...REACH_RANGES.elevationDeg]);
     expect(fx.distanceM).toEqual([...REACH_RANGES.distanceM]);

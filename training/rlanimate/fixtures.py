@@ -211,6 +211,8 @@ def reach_cases(g: torch.Generator) -> dict:
         "joints": list(reaim.ARM_JOINTS),
         "gapM": reaim.GAP_M,
         "minGapM": reaim.MIN_GAP_M,
+        "maxErrorDeg": reaim.TOLERANCE_DEG,
+        "passes": reaim.REACH_PASSES,
         "azimuthDeg": list(reaim.AZIMUTH_DEG),
         "elevationDeg": list(reaim.ELEVATION_DEG),
         "distanceM": list(reaim.DISTANCE_M),
