@@ -75,6 +75,28 @@ const unit = (x: number[]) => {
   return [x[0] / n, x[1] / n, x[2] / n];
 };
 
+/** The visible finger's direction, the direction from its base to the target, and its tip. */
+function fingerAt(
+  rig: Rig,
+  c: Chain,
+  pose: Float64Array,
+  deltas: Float64Array,
+  target: ArrayLike<number>,
+  trial: Float64Array,
+  buffers: PoseBuffers,
+): { finger: number[]; toTarget: number[]; tip: number[] } {
+  applyReach(c.joints, pose, deltas, trial);
+  const p = fkRig(rig, trial, buffers).positions;
+  const at = (j: number) => [p[j * 3], p[j * 3 + 1], p[j * 3 + 2]];
+  const base = at(c.base),
+    tip = at(c.tip);
+  return {
+    finger: unit([tip[0] - base[0], tip[1] - base[1], tip[2] - base[2]]),
+    toTarget: unit([target[0] - base[0], target[1] - base[1], target[2] - base[2]]),
+    tip,
+  };
+}
+
 function residuals(
   rig: Rig,
   c: Chain,
@@ -86,13 +108,7 @@ function residuals(
   gapM: number,
   out: Float64Array,
 ): void {
-  applyReach(c.joints, pose, deltas, trial);
-  const p = fkRig(rig, trial, buffers).positions;
-  const at = (j: number) => [p[j * 3], p[j * 3 + 1], p[j * 3 + 2]];
-  const base = at(c.base),
-    tip = at(c.tip);
-  const finger = unit([tip[0] - base[0], tip[1] - base[1], tip[2] - base[2]]);
-  const toTarget = unit([target[0] - base[0], target[1] - base[1], target[2] - base[2]]);
+  const { finger, toTarget, tip } = fingerAt(rig, c, pose, deltas, target, trial, buffers);
   for (let k = 0; k < 3; k++) out[k] = finger[k] - toTarget[k];
   const gap = Math.hypot(target[0] - tip[0], target[1] - tip[1], target[2] - tip[2]);
   out[3] = SHORT_WEIGHT * Math.max(0, gapM - gap);
@@ -213,13 +229,7 @@ export function reachFor(
     }
     if (Math.sqrt(dot(step)) < 1e-6 || damping >= 1e6) break;
   }
-  applyReach(c.joints, pose, delta, trial);
-  const q = fkRig(rig, trial, buffers).positions;
-  const at = (j: number) => [q[j * 3], q[j * 3 + 1], q[j * 3 + 2]];
-  const base = at(c.base),
-    tip = at(c.tip);
-  const finger = unit([tip[0] - base[0], tip[1] - base[1], tip[2] - base[2]]);
-  const toTarget = unit([target[0] - base[0], target[1] - base[1], target[2] - base[2]]);
+  const { finger, toTarget } = fingerAt(rig, c, pose, delta, target, trial, buffers);
   const cos = finger[0] * toTarget[0] + finger[1] * toTarget[1] + finger[2] * toTarget[2];
   return {
     deltas: delta,

@@ -45,6 +45,16 @@ describe('the shipped agent', () => {
     expect(manifest.evaluation.seen.split).toBe('seen');
   });
 
+  it('offers styles a person can tell apart: each label its own, each merged style within its distance', () => {
+    for (const type of ['point', 'wave']) {
+      const styles = manifest.styles.filter((s: { type: string }) => s.type === type);
+      const offered = styles.filter((s: { shownAs?: unknown }) => !s.shownAs);
+      const labels = offered.map((s: { label: string }) => s.label);
+      expect(new Set(labels).size, labels.join(' | ')).toBe(labels.length);
+      for (const s of styles)
+        if (s.shownAs) expect(s.distancesCm[s.shownAs.style], s.name).toBeLessThan(2.5);
+    }
+  });
   it('reproduces its export parity vectors (onnxruntime-web vs torch, 100 steps, 1e-4)', async () => {
     expect(existsSync(parityFile)).toBe(true);
     const parity = JSON.parse(readFileSync(parityFile, 'utf8'));
