@@ -1,30 +1,22 @@
 /**
  * Augmentation of real clips on the canonical rig:
  * - mirroring left and right through the rig's symmetry (rig/pose.ts);
- * - re-aiming a pointing clip at a new target: IK (rig/armReach.ts) turns the arm's joints so
- *   the visible finger (index base to tip, as labels have it) points at the target at the apex,
- *   with the fingertip kept short of it (a near target bends the elbow), and that change is
- *   blended in along the clip's own reach profile (how far the index base has travelled,
- *   relative to the apex), so the clip's timing, hold and style stay and only its aim changes;
+ * - re-aiming a pointing clip at a new target: IK (rig/aim.ts) finds the upper-arm rotation
+ *   that aims the visible finger (index base to tip, as labels have it) at the apex, and that
+ *   rotation is blended in along the clip's own reach profile (how far the index base has
+ *   travelled, relative to the apex), so the clip's timing, hold and style stay and only its
+ *   direction changes;
  * - re-scaling a wave: the arm's rotations swing about their mean over the raised phase, and
  *   that swing is scaled, blended in by the same kind of profile; the copy's exaggeration is
  *   measured again on the fixed scale (waveScale.ts). Widened 'outward', only the half of each
  *   swing that carries the wrist away from the body's midline grows, so a bigger wave goes away
  *   from the face, as people exaggerate one.
  */
-import { makeClip, clipFingertips, clipPoses, type Clip } from '../data/clip.ts';
+import { makeClip, clipPoses, type Clip } from '../data/clip.ts';
 import { clipPositions } from '../data/clipPositions.ts';
 import { apexFrame, type PositionSequence } from '../metrics/index.ts';
 import { INDEX, SIDE, WRIST } from '../metrics/joints.ts';
-import type { AimRay } from '../rig/aim.ts';
-import {
-  REACH_GAP_M,
-  REACH_MAX_ERROR_DEG,
-  REACH_MIN_GAP_M,
-  applyReach,
-  reachFor,
-  reachJoints,
-} from '../rig/armReach.ts';
+import { aimArm, type AimRay } from '../rig/aim.ts';
 import type { Arm } from '../rig/objective.ts';
 import { applyFraction, mirrorMap, mirrorPose } from '../rig/pose.ts';
 import { inv, mul, normalize } from '../rig/quat.ts';
@@ -67,18 +59,8 @@ export interface Reaimed {
   clip: Clip;
   /** IK's remaining error at the apex, degrees. */
   errorDeg: number;
-  /** The fingertip's least distance from the target over the clip, metres. */
-  nearestM: number;
 }
 
-/** How many times a re-aim's reach is solved, the gap widened each time the motion comes too near. */
-export const REACH_PASSES = 3;
-
-/**
- * The pointing clip re-aimed at `target`. Where the motion comes nearer a near target than
- * REACH_MIN_GAP_M (the reach's path or the hold's drift, not only the apex), the reach is solved
- * again, up to REACH_PASSES times, with the gap widened by the shortfall (as reaim.py does).
- */
 export function reaimClip(
   rig: Rig,
   clip: Clip,
@@ -91,29 +73,33 @@ export function reaimClip(
   const x = clipPositions(rig, clip);
   const apex = apexFrame(x, l.arm);
   const profile = reachProfile(x, l.arm, apex);
-  const joints = reachJoints(rig, l.arm);
-  const provenance = { ...clip.provenance, augmentation: `re-aim of ${clip.name}` };
-  let gap = REACH_GAP_M;
-  let result!: Reaimed;
-  for (let pass = 0; pass < REACH_PASSES; pass++) {
-    const { deltas, errorDeg } = reachFor(rig, frames[apex], l.arm, target, gap);
-    const out = frames.map((f, t) => {
-      const g = new Float64Array(f.length);
-      applyReach(joints, f, deltas, g, profile[t]);
-      return g;
-    });
-    const reaimed = makeClip(rig, name, out, { ...l, target }, provenance);
-    const side = l.arm === 'left' ? 0 : 1;
-    const nearestM = Math.min(
-      ...clipFingertips(rig, reaimed).map((tips) =>
-        Math.hypot(...[0, 1, 2].map((c) => tips[side][c] - target[c])),
-      ),
-    );
-    result = { clip: reaimed, errorDeg, nearestM };
-    if (errorDeg > REACH_MAX_ERROR_DEG || nearestM >= REACH_MIN_GAP_M) break;
-    gap += REACH_GAP_M - nearestM;
-  }
-  return result;
+  const joint = rig.pointingArm[l.arm];
+  const aimed = Float64Array.from(frames[apex]);
+  const side = l.arm === 'left' ? 'Left' : 'Right';
+  const { errorDeg } = aimArm(rig, aimed, side, joint, target, 40, 0.05, VISIBLE_FINGER);
+  // delta = apex^-1 * aimed, in the joint's own frame.
+  const delta = new Float64Array(4);
+  inv(delta, 0, frames[apex], joint * 4);
+  mul(delta, 0, delta, 0, aimed, joint * 4);
+  const out = frames.map((f, t) => {
+    const g = Float64Array.from(f);
+    applyFraction(g, joint * 4, f, joint * 4, delta, 0, profile[t]);
+    normalize(g, joint * 4, g, joint * 4);
+    return g;
+  });
+  return {
+    clip: makeClip(
+      rig,
+      name,
+      out,
+      { ...l, target },
+      {
+        ...clip.provenance,
+        augmentation: `re-aim of ${clip.name}`,
+      },
+    ),
+    errorDeg,
+  };
 }
 
 /** The chain whose swing a wave re-scale scales. */

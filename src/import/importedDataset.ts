@@ -7,26 +7,23 @@
  * Public Mixamo folders hold the same animation many times over, so the batch's groups of
  * near-copies (nearCopies.ts) are used whole: in the test set or in training, never both.
  * Flagged clips (flags.ts) are left out unless `keepFlagged`. Training then takes each
- * remaining group once per arm (mirroring), and fills up to 50 with re-aimed points (new targets
- * anywhere a user can click without a turn, near ones with the elbow bent: rig/reachTargets.ts)
- * and re-scaled waves (wider and narrower swings).
+ * remaining group once per arm (mirroring), and fills up to 50 with re-aimed points (new targets)
+ * and re-scaled waves (exaggerations inside the training range).
  */
-import { clipFingertips, clipPoses, type Clip } from '../data/clip.ts';
+import { clipFingertips, type Clip } from '../data/clip.ts';
 import { clipPositions } from '../data/clipPositions.ts';
 import type { Dataset } from '../data/dataset.ts';
+import { drawTarget } from '../data/procedural/generate.ts';
 import { SeededRandom } from '../data/random.ts';
-import { headSequence } from '../eval/probe.ts';
 import {
   apexFrame,
   fingerErrorDeg,
-  handHeadPenetrationM,
   toTipSequence,
-  torsoPenetrationM,
   waveSwings,
+  type PositionSequence,
 } from '../metrics/index.ts';
-import { REACH_MAX_ERROR_DEG, REACH_MIN_GAP_M } from '../rig/armReach.ts';
 import { shoulderRestPosition, type Arm } from '../rig/objective.ts';
-import { DISTANCE_BANDS, drawReachTarget, reachPlace } from '../rig/reachTargets.ts';
+import { DISTANCE_BANDS, reachPlace } from '../rig/reachTargets.ts';
 import type { Rig } from '../rig/rig.ts';
 import { mirrorClip, reaimClip, rescaleWave } from './augment.ts';
 import { WAVE_MIN_REVERSALS, type ClipFlag } from './flags.ts';
@@ -34,10 +31,10 @@ import { nearCopyReport, type BatchResult } from './importBatch.ts';
 import type { ImportedClip } from './importFile.ts';
 
 const PER_TYPE = 50;
-/** Most a re-aimed clip's visible finger may miss its new target by at the hold, degrees. */
-export const REAIM_MAX_ERROR_DEG = REACH_MAX_ERROR_DEG;
-/** Most a re-aimed arm may go into the torso, or a hand into the head, metres. */
-export const REAIM_MAX_PENETRATION_M = 0.01;
+/** Re-aimed targets: the procedural hemisphere, from arm's length (IK moves only the upper arm). */
+export const REAIM_RANGES = { azimuth: [-80, 80], elevation: [-30, 60], distance: [1, 3] };
+/** Most a re-aimed clip's visible finger may miss its new target by at the apex, degrees. */
+export const REAIM_MAX_ERROR_DEG = 5;
 /** The factors waves are re-scaled by, as natural logs: 0.4 to 2.2 times the swing. */
 export const WAVE_RESCALE_LOG_RANGE: [number, number] = [Math.log(0.4), Math.log(2.2)];
 
@@ -46,12 +43,13 @@ export interface ImportedDatasetOptions {
   keepFlagged?: boolean;
 }
 
-/** Where a re-aimed clip points, and how its hand stops short. */
+/** Where a re-aimed clip points, and where its hand stops. */
 export interface ReaimRecord {
   clip: string;
   arm: Arm;
   /** From the pointing shoulder's rest position (rig/reachTargets.ts). */
   distanceM: number;
+  /** Positive towards the arm's own side. */
   azimuthDeg: number;
   elevationDeg: number;
   /** Whether the target is across the body's midline from the pointing arm. */
@@ -74,7 +72,7 @@ export interface ImportedDatasetReport {
     mirrored: number;
     reaimed: number;
     reaimTries: number;
-    /** Re-aimed clips per distance band ('0.3-0.5' m and so on) and per side. */
+    /** Re-aimed clips per distance band ('1-3' m and so on) and per side. */
     reaimBands: Record<string, number>;
     reaimSides: { own: number; across: number };
     reaims: ReaimRecord[];
@@ -96,42 +94,25 @@ function onArm(rig: Rig, clip: Clip, arm: Arm, name: string): Clip {
   return clip.label.arm === arm ? { ...clip, name } : mirrorClip(rig, clip, name);
 }
 
-/**
- * A re-aimed clip's record where it is one to train on, or null: its apex where the base's is
- * (within a frame), the visible finger on the target at the hold, the fingertip never within
- * REACH_MIN_GAP_M of it, and no arm in the torso or hand in the head.
- */
-function acceptedReaim(
+/** Where a re-aimed point aims from its shoulder, and where its fingertip stops. */
+function reaimRecord(
   rig: Rig,
   clip: Clip,
-  target: [number, number, number],
-  baseApex: number,
-  fingertipShortM: number,
-): ReaimRecord | null {
-  const arm = clip.label.arm;
-  const x = clipPositions(rig, clip);
-  const apex = apexFrame(x, arm);
-  if (Math.abs(apex - baseApex) > 1) return null;
-  const tipsByFrame = clipFingertips(rig, clip);
-  const tips = toTipSequence(tipsByFrame, clip.name);
-  const error = fingerErrorDeg(x, tips, target, arm);
-  if (!(error <= REAIM_MAX_ERROR_DEG)) return null;
-  if (fingertipShortM < REACH_MIN_GAP_M) return null;
-  const head = headSequence(rig, clipPoses(rig, clip, clip.name));
-  if (
-    torsoPenetrationM(x) > REAIM_MAX_PENETRATION_M ||
-    handHeadPenetrationM(x, tips, head) > REAIM_MAX_PENETRATION_M
-  )
-    return null;
-  const place = reachPlace(rig, arm, target);
-  // The fingertip's distance from the shoulder-to-target line at the apex.
+  x: PositionSequence,
+  tipsByFrame: [number, number, number][][],
+  fingerErrorDeg: number,
+): ReaimRecord {
+  const l = clip.label;
+  if (l.type !== 'point') throw new Error(`${clip.name}: not a pointing clip`);
+  const { arm, target } = l;
   const side = arm === 'left' ? 0 : 1;
+  const place = reachPlace(rig, arm, target);
+  const gap = (tip: number[]) => Math.hypot(...[0, 1, 2].map((c) => target[c] - tip[c]));
+  // The fingertip's distance from the shoulder-to-target line at the apex.
   const s = shoulderRestPosition(rig, arm);
   const u = [0, 1, 2].map((c) => (target[c] - s[c]) / place.distanceM);
-  const w = [0, 1, 2].map((c) => tipsByFrame[apex][side][c] - s[c]);
+  const w = [0, 1, 2].map((c) => tipsByFrame[apexFrame(x, arm)][side][c] - s[c]);
   const along = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
-  const offLineM = Math.hypot(...[0, 1, 2].map((c) => w[c] - along * u[c]));
-  const own = arm === 'left' ? 1 : -1;
   const round = (v: number, digits: number) => Math.round(v * 10 ** digits) / 10 ** digits;
   return {
     clip: clip.name,
@@ -139,10 +120,10 @@ function acceptedReaim(
     distanceM: round(place.distanceM, 3),
     azimuthDeg: round(place.azimuthDeg, 1),
     elevationDeg: round(place.elevationDeg, 1),
-    side: own * target[0] >= 0 ? 'own' : 'across',
-    fingertipShortM: round(fingertipShortM, 3),
-    offLineM: round(offLineM, 3),
-    fingerErrorDeg: round(error, 2),
+    side: (arm === 'left' ? 1 : -1) * target[0] >= 0 ? 'own' : 'across',
+    fingertipShortM: round(Math.min(...tipsByFrame.map((f) => gap(f[side]))), 3),
+    offLineM: round(Math.hypot(...[0, 1, 2].map((c) => w[c] - along * u[c])), 3),
+    fingerErrorDeg: round(fingerErrorDeg, 2),
   };
 }
 
@@ -225,12 +206,15 @@ export function importedDataset(
     const baseApex = apexFrame(clipPositions(rig, base), arm);
     for (let attempt = 0; attempt < 20; attempt++) {
       augmentation.reaimTries++;
-      const target = drawReachTarget(rig, rng, arm);
-      const { clip, nearestM } = reaimClip(rig, base, target, `${base.name}-aim${k}`);
-      const record = acceptedReaim(rig, clip, target, baseApex, nearestM);
-      if (record) {
+      const target = drawTarget(rig, rng, arm, REAIM_RANGES);
+      const { clip } = reaimClip(rig, base, target, `${base.name}-aim${k}`);
+      const x = clipPositions(rig, clip);
+      const tips = clipFingertips(rig, clip);
+      const error = fingerErrorDeg(x, toTipSequence(tips, clip.name), target, arm);
+      if (Math.abs(apexFrame(x, arm) - baseApex) <= 1 && error <= REAIM_MAX_ERROR_DEG) {
         points.push(clip);
         augmentation.reaimed++;
+        const record = reaimRecord(rig, clip, x, tips, error);
         augmentation.reaims.push(record);
         const band = DISTANCE_BANDS.find(
           ([lo, hi]) => record.distanceM >= lo && record.distanceM <= hi,
@@ -251,16 +235,11 @@ export function importedDataset(
     mirroredPair(g[0].clip, `wave-${g[0].clip.name}`),
   );
   const waves = shuffled(rng, waveBase).slice(0, PER_TYPE);
-  // The factors are stratified over the range (copy k draws from the k-th of equal slices), so
-  // the whole range is covered whatever the draws, and each base (taken in turn) spans it.
-  const copies = PER_TYPE - waves.length;
-  const [logLo, logHi] = WAVE_RESCALE_LOG_RANGE;
   for (let k = 0; waves.length < PER_TYPE; k++) {
     const base = waveBase[k % waveBase.length];
     for (let attempt = 0; attempt < 20; attempt++) {
       augmentation.rescaleTries++;
-      const q = ((k % copies) + rng.uniform(0, 1)) / copies;
-      const factor = Math.round(Math.exp(logLo + q * (logHi - logLo)) * 100) / 100;
+      const factor = Math.round(Math.exp(rng.uniform(...WAVE_RESCALE_LOG_RANGE)) * 100) / 100;
       const clip = rescaleWave(rig, base, factor, `${base.name}-x${factor}`, 'outward');
       // A copy must still be a wave: a large factor can carry the forearm out of its raise.
       const swings = waveSwings(clipPositions(rig, clip), clip.label.arm).reversals;

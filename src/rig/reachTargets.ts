@@ -1,9 +1,9 @@
 /**
  * Where a user can click without the character turning (the runtime turns past 60 degrees from
- * ahead), for re-aimed training clips: about the pointing shoulder's rest position, azimuth from
- * across the body (negative) to the arm's own side, elevation, and distance, log-uniform so that
- * a third of the targets are within 0.7 m, where the elbow must bend. The same range as
- * training/rlanimate/reaim.py's (tests/fixtures/reach.json).
+ * ahead), as `probe` draws its targets: about the pointing shoulder's rest position, azimuth
+ * from across the body (negative) to the arm's own side, elevation, and distance, log-uniform so
+ * that a third of the targets are within 0.7 m, where the elbow must bend. Training's task
+ * episodes draw from the same range (training/rlanimate/reaim.py).
  */
 import type { SeededRandom } from '../data/random.ts';
 import { bodyTargetProblem } from './bodyTarget.ts';
@@ -16,7 +16,7 @@ export const REACH_RANGES = {
   distanceM: [0.3, 3],
 } as const;
 
-/** The distance bands (metres from the shoulder) reaches are reported in. */
+/** The distance bands (metres from the shoulder) pointing is reported in. */
 export const DISTANCE_BANDS: [number, number][] = [
   [0.3, 0.5],
   [0.5, 0.7],

@@ -259,17 +259,3 @@ def test_finger_error(case):
     err = metrics.finger_error_deg(x, tips, target, case["arm"])
     assert err == pytest.approx(case["errorDeg"], rel=1e-6)
     assert err == pytest.approx(case["known"], abs=1e-9)
-
-
-def test_reach_fixture_is_this_sides_solver():
-    from rlanimate import reaim
-
-    fx = load_fixture("reach.json")
-    assert fx["rigSha256"] == RIG.sha256 and fx["gapM"] == reaim.GAP_M and fx["minGapM"] == reaim.MIN_GAP_M
-    assert fx["maxErrorDeg"] == reaim.TOLERANCE_DEG and fx["passes"] == reaim.REACH_PASSES
-    assert tuple(fx["distanceM"]) == reaim.DISTANCE_M and tuple(fx["azimuthDeg"]) == reaim.AZIMUTH_DEG
-    assert tuple(fx["elevationDeg"]) == reaim.ELEVATION_DEG and tuple(fx["joints"]) == reaim.ARM_JOINTS
-    for c in fx["cases"]:
-        deltas, error = reaim.aim_pose(RIG, t(c["local"]), c["arm"], t(c["target"]))
-        assert np.allclose(deltas.reshape(-1).numpy(), c["deltas"], atol=1e-9)
-        assert error == pytest.approx(c["errorDeg"], abs=1e-6)

@@ -15,16 +15,7 @@ import {
   poseFromAction,
   shoulderRestPosition,
 } from '../../src/rig/index.ts';
-import { REACH_PASSES } from '../../src/import/augment.ts';
-import {
-  REACH_GAP_M,
-  REACH_JOINTS,
-  REACH_MAX_ERROR_DEG,
-  REACH_MIN_GAP_M,
-  reachFor,
-} from '../../src/rig/armReach.ts';
 import { mirrorMap, mirrorPose } from '../../src/rig/pose.ts';
-import { REACH_RANGES } from '../../src/rig/reachTargets.ts';
 import { angleBetween, exp } from '../../src/rig/quat.ts';
 import {
   FOREARM_RADIUS_M,
@@ -317,29 +308,6 @@ describe('mirror.json', () => {
       mirrorPose(map, flat(c.local), out);
       expectClose(out, flat(c.mirrored), 1e-12, 'mirrored pose');
       expectClose(describePose(rig, fkRig(rig, out)), c.mirroredDescription, 1e-9, 'description');
-    },
-  );
-});
-
-describe('reach.json', () => {
-  const fx = loadFixture('reach.json');
-  it('was written for this rig, with the same joints, gap and target range', () => {
-    expect(fx.rigSha256).toBe(rig.sha256);
-    expect(fx.joints).toEqual([...REACH_JOINTS]);
-    expect(fx.gapM).toBe(REACH_GAP_M);
-    expect(fx.minGapM).toBe(REACH_MIN_GAP_M);
-    expect(fx.maxErrorDeg).toBe(REACH_MAX_ERROR_DEG);
-    expect(fx.passes).toBe(REACH_PASSES);
-    expect(fx.azimuthDeg).toEqual([...REACH_RANGES.azimuthDeg]);
-    expect(fx.elevationDeg).toEqual([...REACH_RANGES.elevationDeg]);
-    expect(fx.distanceM).toEqual([...REACH_RANGES.distanceM]);
-  });
-  it.each((fx.cases as any[]).map((c: any, i: number): [number, any] => [i, c]))(
-    "case %i: the arm's reach at the target, as Python's solver gives it",
-    (_i, c: any) => {
-      const { deltas, errorDeg } = reachFor(rig, Float64Array.from(flat(c.local)), c.arm, c.target);
-      expectClose(deltas, c.deltas, 1e-6, 'deltas');
-      expect(Math.abs(errorDeg - c.errorDeg)).toBeLessThan(1e-4);
     },
   );
 });

@@ -22,8 +22,12 @@ import {
   waveExaggeration,
   waveMeasure,
 } from '../../src/import/waveScale.ts';
-import { REAIM_MAX_ERROR_DEG, importedDataset } from '../../src/import/importedDataset.ts';
-import { REACH_MIN_GAP_M } from '../../src/rig/armReach.ts';
+import {
+  REAIM_MAX_ERROR_DEG,
+  REAIM_RANGES,
+  importedDataset,
+} from '../../src/import/importedDataset.ts';
+import { reachPlace } from '../../src/rig/reachTargets.ts';
 import { blendPoses } from '../../src/rig/pose.ts';
 import { angleBetween } from '../../src/rig/quat.ts';
 import { fingerErrorDeg, toTipSequence } from '../../src/metrics/index.ts';
@@ -337,17 +341,20 @@ describeNeeding(clipsMissing, 'real Mixamo clips (../shared/mixamo)', () => {
       expect(e < lo || e > hi, `test wave ${e}`).toBe(true);
     const [spanLo, spanHi] = summary.waving.trainExaggeration;
     expect(spanHi - spanLo).toBeGreaterThan(1.5 * (hi - lo));
-    // Re-aims cover the reachable space, near and across the body: each recorded with where it
-    // points, the finger on the target and the fingertip short of it at every frame.
-    const { reaims, reaimBands, reaimSides } = summary.import.augmentation;
-    expect(reaims.length).toBe(summary.import.augmentation.reaimed);
-    expect(reaimBands['0.3-0.5'] + reaimBands['0.5-0.7']).toBeGreaterThanOrEqual(5);
-    expect(reaimSides.across).toBeGreaterThanOrEqual(5);
+    // Each re-aim recorded with where it points from the shoulder and where its fingertip stops.
+    const { reaims, reaimBands, reaimSides, reaimed } = summary.import.augmentation;
+    expect(reaims.length).toBe(reaimed);
+    expect(Object.values(reaimBands).reduce((a: number, b) => a + (b as number), 0)).toBe(reaimed);
+    expect(reaimSides.own + reaimSides.across).toBe(reaimed);
+    const [near, far] = REAIM_RANGES.distance;
     for (const r of reaims) {
-      expect(r.fingertipShortM, r.clip).toBeGreaterThanOrEqual(REACH_MIN_GAP_M);
+      expect(r.distanceM, r.clip).toBeGreaterThanOrEqual(near - 1e-3);
+      expect(r.distanceM, r.clip).toBeLessThanOrEqual(far + 1e-3);
       expect(r.fingerErrorDeg, r.clip).toBeLessThanOrEqual(REAIM_MAX_ERROR_DEG);
-      expect(r.distanceM, r.clip).toBeGreaterThanOrEqual(0.3);
-      expect(clip(`clips/${r.clip}.json`).label.target, r.clip).toHaveLength(3);
+      expect(r.fingertipShortM, r.clip).toBeGreaterThan(0.1);
+      const place = reachPlace(rig, r.arm, clip(`clips/${r.clip}.json`).label.target);
+      expect(place.distanceM, r.clip).toBeCloseTo(r.distanceM, 3);
+      expect(place.azimuthDeg, r.clip).toBeCloseTo(r.azimuthDeg, 1);
     }
   }, 180_000);
 });

@@ -1,6 +1,6 @@
 """A contact sheet of key poses: stick figures (front and side views) at the start, apex and
 end of each of a dataset's clips. For an imported training split: some pointing clips as
-imported, the re-aims at the nearest targets (where the elbow bends), and some waves.
+imported, the re-aims at the nearest targets, and some waves.
 
 Run: python -m rlanimate.contact_sheet data/NAME [--split train|test ...] [--out FILE.png] [--limit N]
 """

@@ -181,45 +181,6 @@ def mirror_cases(g: torch.Generator) -> dict:
     return {"rigSha256": rig.sha256, "jointMap": m.joint_map, "cases": cases}
 
 
-def reach_cases(g: torch.Generator) -> dict:
-    """Arm reaches (reaim.aim_pose) from jittered poses at near, far, high, low and
-    across-the-body targets, both arms; and the range re-aimed targets are drawn from."""
-    from . import reaim
-    from .objective import shoulder_rest_position
-
-    rig = load_rig()
-    cases = []
-    offsets = ([0.1, 0.0, 0.3], [-0.25, 0.1, 0.4], [0.3, 1.2, 1.5], [0.2, -0.8, 0.6], [0.0, 0.0, 2.5])
-    for arm in ("left", "right"):
-        own = 1.0 if arm == "left" else -1.0
-        for k, (dx, dy, dz) in enumerate(offsets):
-            noise = 0.15 * torch.randn(len(rig.joints), 4, generator=g, dtype=torch.float64)
-            pose = quat.normalize(rig.neutral + noise * (k % 2))
-            target = shoulder_rest_position(rig, arm) + torch.tensor([own * dx, dy, dz], dtype=torch.float64)
-            deltas, error = reaim.aim_pose(rig, pose, arm, target)
-            cases.append(
-                {
-                    "arm": arm,
-                    "local": pose.tolist(),
-                    "target": target.tolist(),
-                    "deltas": deltas.reshape(-1).tolist(),
-                    "errorDeg": error,
-                }
-            )
-    return {
-        "rigSha256": rig.sha256,
-        "joints": list(reaim.ARM_JOINTS),
-        "gapM": reaim.GAP_M,
-        "minGapM": reaim.MIN_GAP_M,
-        "maxErrorDeg": reaim.TOLERANCE_DEG,
-        "passes": reaim.REACH_PASSES,
-        "azimuthDeg": list(reaim.AZIMUTH_DEG),
-        "elevationDeg": list(reaim.ELEVATION_DEG),
-        "distanceM": list(reaim.DISTANCE_M),
-        "cases": cases,
-    }
-
-
 def main() -> None:
     g = torch.Generator().manual_seed(SEED)
     rng = np.random.default_rng(SEED)
@@ -229,7 +190,6 @@ def main() -> None:
     _write("metrics.json", metric_cases(rng))
     _write("savgol.json", savgol_cases(rng))
     _write("mirror.json", mirror_cases(torch.Generator().manual_seed(SEED)))
-    _write("reach.json", reach_cases(torch.Generator().manual_seed(SEED)))
     print(f"wrote fixtures to {FIXTURES}")
 
 

@@ -1,8 +1,7 @@
 """Re-aiming a pointing clip at any target a person could point at, for training: the apex pose
 is turned so the visible finger (index base to tip) points at the target, with the fingertip
-kept GAP_M short of it (a near target bends the elbow; no frame nearer than MIN_GAP_M), and
-that change is blended in along the clip's own reach profile, so its timing, hold and style
-stay.
+kept at least GAP_M short of it (a near target bends the elbow), and that change is blended in
+along the clip's own reach profile, so its timing, hold and style stay.
 
 The apex pose is found by damped Gauss-Newton on the log-map deltas of the arm's joints through
 FK: the chain is short and the residuals smooth, so a dozen steps reach well under a degree, and
@@ -21,12 +20,10 @@ from .fk import fk
 from .rig import Rig
 
 ARM_JOINTS = ("Arm", "ForeArm", "Hand")
-GAP_M = 0.1  # the gap the solver keeps between the fingertip and the target
-MIN_GAP_M = 0.08  # the least gap a re-aimed clip may leave at any frame (never through it)
+GAP_M = 0.08  # the fingertip stops at least this far from the target
 STEPS = 20
 MAX_STEP = 0.3  # radians
 TOLERANCE_DEG = 2.0
-REACH_PASSES = 3
 
 
 def _chain(rig: Rig, arm: str) -> tuple[list[int], int, int]:
@@ -38,11 +35,9 @@ def _chain(rig: Rig, arm: str) -> tuple[list[int], int, int]:
     )
 
 
-def aim_pose(
-    rig: Rig, pose: torch.Tensor, arm: str, target: torch.Tensor, gap: float = GAP_M
-) -> tuple[torch.Tensor, float]:
+def aim_pose(rig: Rig, pose: torch.Tensor, arm: str, target: torch.Tensor) -> tuple[torch.Tensor, float]:
     """Deltas [3, 3] (log map, local) of the arm's joints that aim the visible finger of `pose`
-    [J, 4] at `target` with the fingertip `gap` metres short, and the remaining error in degrees. Damped Gauss-Newton on the nine
+    [J, 4] at `target`, and the remaining error in degrees. Damped Gauss-Newton on the nine
     delta components, with a forward-difference Jacobian from one batched FK call per step."""
     full_joints, full_base, full_tip = _chain(rig, arm)
     # FK over the finger's ancestors only.
@@ -61,7 +56,7 @@ def aim_pose(
         x = fk(p, sub.offsets, sub.parents).positions
         finger = F.normalize(x[:, tip] - x[:, base], dim=-1)
         miss = finger - F.normalize(target - x[:, base], dim=-1)
-        short = F.relu(gap - (target - x[:, tip]).norm(dim=-1, keepdim=True))
+        short = F.relu(GAP_M - (target - x[:, tip]).norm(dim=-1, keepdim=True))
         return torch.cat((miss, 3 * short, 0.03 * deltas), -1)
 
     # Start from the upper arm turned so the shoulder-to-fingertip line meets the target.
@@ -102,9 +97,9 @@ def aim_pose(
     return delta.reshape(-1, 3), math.degrees(math.acos(max(-1.0, min(1.0, cos))))
 
 
-def _blended(rig: Rig, clip: Clip, target: torch.Tensor, name: str, gap: float) -> tuple[Clip, float]:
-    """The clip with the apex's reach (at `gap`) blended in along its reach profile, and the
-    finger's miss at the apex."""
+def reaimed(rig: Rig, clip: Clip, target: torch.Tensor, name: str) -> Clip | None:
+    """The pointing clip re-aimed at `target` (root frame), or None where the finger cannot be
+    brought within TOLERANCE_DEG of it."""
     arm = clip.label["arm"]
     x = clip_positions(clip, rig).numpy()
     apex = metrics.apex_frame(x, arm)
@@ -112,43 +107,21 @@ def _blended(rig: Rig, clip: Clip, target: torch.Tensor, name: str, gap: float) 
     p = torch.from_numpy(x[:, side + metrics.INDEX])
     reach = (p - p[0]).norm(dim=-1)
     profile = (reach / reach[apex].clamp_min(1e-6)).clamp(max=1.0)
-    delta, error = aim_pose(rig, clip.rotations[apex], arm, target.to(torch.float64), gap)
-    joints, _, _ = _chain(rig, arm)
+    delta, error = aim_pose(rig, clip.rotations[apex], arm, target.to(torch.float64))
+    if error > TOLERANCE_DEG:
+        return None
+    joints, base, tip = _chain(rig, arm)
     rotations = clip.rotations.clone()
     rotations[:, joints] = quat.normalize(
         quat.mul(rotations[:, joints], quat.exp(profile[:, None, None] * delta[None]))
     )
     label = {**clip.label, "target": [float(v) for v in target]}
-    return Clip(name, label, rotations, {**clip.provenance, "augmentation": "re-aim"}), error
-
-
-def _fingertips(rig: Rig, clip: Clip) -> torch.Tensor:
-    return fk(clip.rotations, rig.offsets, rig.parents).positions[
-        :, [rig.index("LeftHandIndex4"), rig.index("RightHandIndex4")]
-    ]
-
-
-def reaimed(rig: Rig, clip: Clip, target: torch.Tensor, name: str) -> Clip | None:
-    """The pointing clip re-aimed at `target` (root frame), or None where the finger cannot be
-    brought within TOLERANCE_DEG of it or the fingertip would come within MIN_GAP_M. Where the
-    motion comes nearer a near target than the apex (the reach's path, the hold's drift), the
-    reach is solved again, up to REACH_PASSES times, with the gap widened by the shortfall."""
-    arm = clip.label["arm"]
-    side = 0 if arm == "left" else 1
-    gap = GAP_M
-    for _ in range(REACH_PASSES):
-        out, error = _blended(rig, clip, target, name, gap)
-        if error > TOLERANCE_DEG:
-            return None
-        tips = _fingertips(rig, out)
-        nearest = float((tips[:, side] - target).norm(dim=-1).min())
-        if nearest >= MIN_GAP_M:
-            break
-        gap += GAP_M - nearest
-    else:
-        return None
+    out = Clip(name, label, rotations, {**clip.provenance, "augmentation": "re-aim"})
     # The hold may move with the arm; the finger must point at the target where the metric looks.
     x = clip_positions(out, rig).numpy()
+    tips = fk(rotations, rig.offsets, rig.parents).positions[
+        :, [rig.index("LeftHandIndex4"), rig.index("RightHandIndex4")]
+    ]
     if metrics.finger_error_deg(x, tips.numpy(), target.numpy(), arm) > TOLERANCE_DEG:
         return None
     return out
