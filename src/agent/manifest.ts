@@ -43,6 +43,10 @@ export type ConditionPartName = 'style' | 'start' | 'cues';
 export interface ManifestStyle extends StyleEntry {
   vector: number[];
   clips?: unknown[];
+  /** Mean distance (cm) of its portrayals from each other style's of the same gesture. */
+  distancesCm?: Record<string, number>;
+  /** What a viewer sees of it, averaged over the same portrayals (docs/contract.md). */
+  measures?: Record<string, number>;
 }
 
 export interface AgentManifest {

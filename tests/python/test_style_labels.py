@@ -3,9 +3,9 @@
 import numpy as np
 
 from rlanimate.metrics import ELBOW, INDEX, SIDE, WRIST
-from rlanimate.style_distance import POINT_FEATURES, distinct_labels, point_features
+from rlanimate.style_distance import POINT_FEATURES, distinct_labels, merge_untold, point_features
 
-WORDS = {"tempo": ("quick reach", "slow reach"), "elbow": ("elbow low", "elbow raised")}
+WORDS = {"tempo": ("quick reach", "slow reach", 0.05), "elbow": ("elbow low", "elbow raised", 0.03)}
 
 
 def test_styles_sharing_words_get_the_word_they_stand_out_in():
@@ -21,7 +21,8 @@ def test_styles_sharing_words_get_the_word_they_stand_out_in():
         "c": {"tempo": 0.42, "elbow": -0.1},
         "d": {"tempo": 0.9, "elbow": 0.9},
     }
-    out = distinct_labels(labels, features, WORDS)
+    out, untold = distinct_labels(labels, features, WORDS)
+    assert untold == []
     assert out["a"] == "Pointing: elbow bent, quick reach"
     assert out["d"] == "Angry"  # alone under its words, left as it is
     assert len({out[k] for k in "abc"}) == 3 and all(
@@ -29,11 +30,22 @@ def test_styles_sharing_words_get_the_word_they_stand_out_in():
     )
 
 
-def test_identical_styles_still_get_distinct_labels():
+def test_styles_no_measure_tells_apart_are_listed_under_one():
     labels = {k: "Waving" for k in "abcd"}
-    features = {k: {"tempo": 0.5, "elbow": 0.0} for k in "abcd"}
-    out = distinct_labels(labels, features, WORDS)
-    assert len(set(out.values())) == 4
+    # Under what a viewer sees among a, b, c (1 cm of elbow height, 0.02 of the tempo); d's elbow
+    # is 10 cm higher.
+    features = {
+        "a": {"tempo": 0.5, "elbow": 0.0},
+        "b": {"tempo": 0.52, "elbow": 0.01},
+        "c": {"tempo": 0.5, "elbow": 0.0},
+        "d": {"tempo": 0.5, "elbow": 0.1},
+    }
+    out, untold = distinct_labels(labels, features, WORDS)
+    assert out["d"] == "Waving, elbow raised" and sorted(untold) == ["a", "b", "c"]
+    assert all(out[k] == "Waving" for k in "abc")
+    # b has the most clips, so a and c are shown as b; e, shown as a before, now as b.
+    shown = merge_untold(untold, out, {"e": "a"}, {"a": 3, "b": 5, "c": 5})
+    assert shown == {"e": "b", "a": "b", "c": "b"}
 
 
 def test_point_features_measure_the_apex():

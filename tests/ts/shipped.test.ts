@@ -45,14 +45,19 @@ describe('the shipped agent', () => {
     expect(manifest.evaluation.seen.split).toBe('seen');
   });
 
-  it('offers styles a person can tell apart: each label its own, each merged style within its distance', () => {
+  it('offers styles a person can tell apart: each label its own; a style left out moves like one offered', () => {
     for (const type of ['point', 'wave']) {
       const styles = manifest.styles.filter((s: { type: string }) => s.type === type);
       const offered = styles.filter((s: { shownAs?: unknown }) => !s.shownAs);
       const labels = offered.map((s: { label: string }) => s.label);
       expect(new Set(labels).size, labels.join(' | ')).toBe(labels.length);
-      for (const s of styles)
-        if (s.shownAs) expect(s.distancesCm[s.shownAs.style], s.name).toBeLessThan(2.5);
+      // Left out within 2.5 cm of the style it is shown as (style_distance.py SAME_STYLE_CM), or
+      // under the same words where no measure tells the two apart.
+      for (const s of styles.filter((s: { shownAs?: unknown }) => s.shownAs)) {
+        const to = offered.find((o: { name: string }) => o.name === s.shownAs.style);
+        expect(to, s.name).toBeDefined();
+        if (s.distancesCm[to.name] >= 2.5) expect(s.label, s.name).toBe(to.label);
+      }
     }
   });
   it('reproduces its export parity vectors (onnxruntime-web vs torch, 100 steps, 1e-4)', async () => {

@@ -50,6 +50,7 @@ def training_styles(run: TrainedRun, data_dir: Path | None) -> tuple[list[dict],
         for s in styles:
             s["label"] = report["labels"].get(s["name"], s["name"])
             s["distancesCm"] = report["distancesCm"].get(s["name"], {})
+            s["measures"] = report["measures"].get(s["name"], {})
             if s["name"] in report["shownAs"]:
                 target = report["shownAs"][s["name"]]
                 s["shownAs"] = {"style": target, "distanceCm": report["distancesCm"][s["name"]][target]}

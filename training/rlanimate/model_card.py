@@ -114,8 +114,12 @@ def style_lines(styles: list[dict]) -> list[str]:
         "",
         "Each style's portrayals of the same objectives from the rest stance (16 points over the reachable range, "
         "waves at exaggerations 0, 0.5 and 1, both arms) against every other style's: the mean distance of the ten "
-        f"metric joints (`distancesCm` in agent.json). Within {SAME_STYLE_CM} cm of a style with more clips, a style "
-        "is listed under it (`shownAs`).",
+        f"metric joints (`distancesCm` in agent.json). A style is listed under another (`shownAs`) within {SAME_STYLE_CM} "
+        "cm of it where that one has more clips, and where the two share their words and no measure a viewer sees tells "
+        "them apart (`measures`, means over the same objectives: for points, when the apex comes as a share of the "
+        "gesture, the elbow's bend in degrees, the elbow's height over the shoulder and the fingertip's distance from it "
+        "in metres; for waves, the wrist's side-to-side spread and step and the elbow's height, metres); styles that "
+        "share words and differ in a measure are named for it.",
         "",
     ]
     for s in styles:
@@ -127,6 +131,8 @@ def style_lines(styles: list[dict]) -> list[str]:
             if o.get("shownAs", {}).get("style") == s["name"]
         ]
         more = f"; moves like it, so not listed: {', '.join(alike)}" if alike else ""
+        measured = ", ".join(f"{k} {v:g}" for k, v in s.get("measures", {}).items())
+        more += f"; {measured}" if measured else ""
         lines.append(
             f"- {s['type']} **{s.get('label', s['name'])}** (`{s['name']}`, {len(s.get('clips', []))} clips{more})"
         )

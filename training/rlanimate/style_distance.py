@@ -132,18 +132,18 @@ def wave_words(x: np.ndarray, arm: str) -> list[str]:
     ]
 
 
-# The measures that tell apart styles whose words match, with the word for each end: per
-# gesture, what a viewer sees differ between two points or two waves of the same kind.
+# The measures that tell apart styles whose words match: the word for each end, and the least
+# difference from the others' mean that a viewer sees (a share of the gesture, degrees, metres).
 POINT_FEATURES = {
-    "tempo": ("quick reach", "slow reach"),
-    "bend": ("forearm reaching out", "forearm folded in"),
-    "elbow": ("elbow low", "elbow raised"),
-    "reach": ("hand kept close", "hand far out"),
+    "tempo": ("quick reach", "slow reach", 0.05),
+    "bend": ("forearm reaching out", "forearm folded in", 8.0),
+    "elbow": ("elbow low", "elbow raised", 0.03),
+    "reach": ("hand kept close", "hand far out", 0.03),
 }
 WAVE_FEATURES = {
-    "swing": ("small swing", "wide swing"),
-    "speed": ("slow wave", "brisk wave"),
-    "elbow": ("elbow low", "elbow raised"),
+    "swing": ("small swing", "wide swing", 0.01),
+    "speed": ("slow wave", "brisk wave", 0.003),
+    "elbow": ("elbow low", "elbow raised", 0.03),
 }
 
 
@@ -188,40 +188,62 @@ def wave_features(xs: list[np.ndarray], arms: list[str]) -> dict[str, float]:
 
 
 def distinct_labels(
-    labels: dict[str, str], features: dict[str, dict[str, float]], words: dict[str, tuple[str, str]]
-) -> dict[str, str]:
+    labels: dict[str, str], features: dict[str, dict[str, float]], words: dict[str, tuple[str, str, float]]
+) -> tuple[dict[str, str], list[str]]:
     """`labels` with the styles that share one told apart: each gets the word of the measure in
     which it stands out most from the others sharing its label (in standard deviations of that
-    group), the most distinct style choosing first, never a label already given."""
+    group), the most distinct style choosing first, never a label already given, and only where
+    the difference is one a viewer sees (the measure's threshold). Also the styles that no measure
+    tells apart from the others sharing their words (they keep their label)."""
     out = dict(labels)
+    untold: list[str] = []
     groups: dict[str, list[str]] = {}
     for name, label in labels.items():
         groups.setdefault(label, []).append(name)
     for label, names in groups.items():
         if len(names) < 2:
             continue
-        z = {}
-        for f in words:
+        options: dict[str, list[tuple[float, str]]] = {n: [] for n in names}
+        for f, (low, high, visible) in words.items():
             v = np.array([features[n][f] for n in names])
-            z[f] = (v - v.mean()) / max(float(v.std()), 1e-9)
-        # Each style's words, the end of the measure it leans to first, by how far it leans;
-        # the other ends after them, so that even styles alike in every measure differ.
-        options = {
-            n: sorted(
-                [(abs(float(z[f][i])), words[f][int(z[f][i] > 0)]) for f in words]
-                + [(-abs(float(z[f][i])), words[f][int(z[f][i] <= 0)]) for f in words],
-                reverse=True,
-            )
-            for i, n in enumerate(names)
-        }
+            spread = max(float(v.std()), 1e-9)
+            for i, n in enumerate(names):
+                d = float(v[i] - v.mean())
+                if abs(d) >= visible:
+                    options[n].append((abs(d) / spread, high if d > 0 else low))
         taken = set(out.values())
-        for n in sorted(names, key=lambda n: -options[n][0][0]):
+        order = sorted(names, key=lambda n: -max((z for z, _ in options[n]), default=0.0))
+        for n in order:
             choice = next(
-                (f"{label}, {w}" for _, w in options[n] if f"{label}, {w}" not in taken), f"{label} ({n})"
+                (
+                    f"{label}, {w}"
+                    for _, w in sorted(options[n], reverse=True)
+                    if f"{label}, {w}" not in taken
+                ),
+                None,
             )
-            out[n] = choice
-            taken.add(choice)
-    return out
+            if choice is None:
+                untold.append(n)
+            else:
+                out[n] = choice
+                taken.add(choice)
+    return out, untold
+
+
+def merge_untold(
+    untold: list[str], labels: dict[str, str], shown_as: dict[str, str], clips_per_style: dict[str, int]
+) -> dict[str, str]:
+    """`shown_as` with the styles that share a label and that no measure tells apart listed under
+    one of them (the one with the most training clips, then the earlier name), and any style shown
+    as one of those re-pointed there, so no style is shown as a merged one."""
+    out = dict(shown_as)
+    by_label: dict[str, list[str]] = {}
+    for n in untold:
+        by_label.setdefault(labels[n], []).append(n)
+    for names in by_label.values():
+        keep = min(names, key=lambda n: (-clips_per_style.get(n, 0), n))
+        out.update({n: keep for n in names if n != keep})
+    return {n: out.get(to, to) for n, to in out.items()}
 
 
 def animation_name(style: str) -> str:
@@ -232,9 +254,10 @@ def animation_name(style: str) -> str:
 
 
 def style_report(run: TrainedRun, frames: dict[str, int], clips_per_style: dict[str, int]) -> dict:
-    """Per style: its label, the style it is shown as where it moves like one with more clips,
-    and every distance measured."""
-    labels, distances, shown_as = {}, {}, {}
+    """Per style: its label, the style it is shown as where it moves like one with more clips (by
+    distance, or sharing its words with no measure telling them apart), every distance measured
+    and the measures."""
+    labels, distances, shown_as, measures = {}, {}, {}, {}
     for kind in ("point", "wave"):
         if not any(t == kind for t in run.style_types.values()):
             continue
@@ -255,5 +278,14 @@ def style_report(run: TrainedRun, frames: dict[str, int], clips_per_style: dict[
         offered = {n: label for n, label in mine.items() if n not in merges}
         words = POINT_FEATURES if kind == "point" else WAVE_FEATURES
         labels.update(mine)
-        labels.update(distinct_labels(offered, features, words))
-    return {"labels": labels, "distancesCm": distances, "shownAs": shown_as, "sameStyleCm": SAME_STYLE_CM}
+        told, untold = distinct_labels(offered, features, words)
+        labels.update(told)
+        shown_as.update(merge_untold(untold, told, merges, clips_per_style))
+        measures.update({n: {f: round(v, 3) for f, v in fs.items()} for n, fs in features.items()})
+    return {
+        "labels": labels,
+        "distancesCm": distances,
+        "shownAs": shown_as,
+        "sameStyleCm": SAME_STYLE_CM,
+        "measures": measures,
+    }
