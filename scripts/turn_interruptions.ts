@@ -12,6 +12,8 @@
  */
 import { resolve } from 'node:path';
 import { parseArgs } from 'node:util';
+// This checkout's frame change, so a --root from before it was written is measured the same way.
+import { fromHeadingFrame } from '../src/agent/turning.ts';
 
 const { values } = parseArgs({
   options: { root: { type: 'string' }, aim: { type: 'boolean', default: false } },
@@ -36,18 +38,7 @@ const pool = await AgentPool.load(directoryReader(`${root}/public/models`), rig,
 });
 const agent = pool.agents[0];
 
-function world(): Float64Array {
-  const p = fkRig(rig, agent.pose).positions;
-  const c = Math.cos(agent.heading),
-    s = Math.sin(agent.heading);
-  const out = new Float64Array(p.length);
-  for (let j = 0; j < p.length; j += 3) {
-    out[j] = p[j] * c + p[j + 2] * s;
-    out[j + 1] = p[j + 1];
-    out[j + 2] = -p[j] * s + p[j + 2] * c;
-  }
-  return out;
-}
+const world = (): Float64Array => fromHeadingFrame(fkRig(rig, agent.pose).positions, agent.heading);
 
 let previous = world();
 let heading = agent.heading;

@@ -26,6 +26,22 @@ export function toHeadingFrame(target: ArrayLike<number>, heading: number): numb
   return [target[0] * c - target[2] * s, target[1], target[0] * s + target[2] * c];
 }
 
+/**
+ * Points [x, y, z, ...] in the root frame of a character at `heading`, in the embedder's root
+ * frame: the inverse of toHeadingFrame, for a whole pose's joint positions.
+ */
+export function fromHeadingFrame(points: ArrayLike<number>, heading: number): Float64Array {
+  const c = Math.cos(heading),
+    s = Math.sin(heading);
+  const out = new Float64Array(points.length);
+  for (let j = 0; j < points.length; j += 3) {
+    out[j] = points[j] * c + points[j + 2] * s;
+    out[j + 1] = points[j + 1];
+    out[j + 2] = -points[j] * s + points[j + 2] * c;
+  }
+  return out;
+}
+
 /** The turn (radians, (-pi, pi], positive toward +X) that makes the root face `target` (its own frame). */
 export function azimuth(target: ArrayLike<number>): number {
   return Math.atan2(target[0], target[2]);

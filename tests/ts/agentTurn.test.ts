@@ -10,7 +10,12 @@ import { describe, expect, it } from 'vitest';
 import { AgentPool, type GestureAgent, type GestureEnd } from '../../src/agent/index.ts';
 import { directoryReader } from '../../src/agent/nodeReader.ts';
 import { TURN_LEAD_S, TURN_MAX_LEAD_DEG } from '../../src/agent/turnMotion.ts';
-import { TURN_THRESHOLD_DEG, angleDiff, toHeadingFrame } from '../../src/agent/turning.ts';
+import {
+  TURN_THRESHOLD_DEG,
+  angleDiff,
+  fromHeadingFrame,
+  toHeadingFrame,
+} from '../../src/agent/turning.ts';
 import { fingerErrorDeg } from '../../src/metrics/index.ts';
 import { canonicalRig as rig, fkRig, type Gesture } from '../../src/rig/index.ts';
 import { angleBetween, mulVec } from '../../src/rig/quat.ts';
@@ -158,7 +163,11 @@ describe('turning before a point (tiny agent)', () => {
     await runToEnd(pool, agent);
     expect(agent.heading).toBeCloseTo(mid, 12);
     // A point at something ahead of where it now faces turns no more; one far round does.
-    agent.point({ target: toHeadingFrameInverse([0.2, 0.3, 2], mid), turn: true });
+    const ahead = Array.from(fromHeadingFrame([0.2, 0.3, 2], mid));
+    expect(toHeadingFrame(ahead, mid).map((v, k) => v - [0.2, 0.3, 2][k])).toEqual(
+      [0, 0, 0].map(() => expect.closeTo(0, 12)),
+    );
+    agent.point({ target: ahead, turn: true });
     expect(agent.active!.turnFrames).toBe(0);
     agent.point({ target: [-2, 0.3, 0.1], turn: true });
     await runToEnd(pool, agent);
@@ -173,11 +182,6 @@ describe('turning before a point (tiny agent)', () => {
     expect(agent.heading).toBe(agent.displayHeading);
   });
 });
-
-/** The embedder-frame point that is `p` in the root frame at `heading`. */
-function toHeadingFrameInverse(p: number[], heading: number): number[] {
-  return toHeadingFrame(p, -heading);
-}
 
 describe('turning before a point (shipped agent, aim correction)', () => {
   it('ends facing the target with the visible finger on it at the hold', async () => {
@@ -228,16 +232,7 @@ function jointYaw(rotations: Float64Array, joint: number): number {
 
 /** The character's joints in the embedder's frame (the root frame turned by the heading). */
 function worldJoints(agent: GestureAgent): Float64Array {
-  const p = fkRig(rig, agent.pose).positions;
-  const c = Math.cos(agent.heading),
-    s = Math.sin(agent.heading);
-  const out = new Float64Array(p.length);
-  for (let j = 0; j < p.length; j += 3) {
-    out[j] = p[j] * c + p[j + 2] * s;
-    out[j + 1] = p[j + 1];
-    out[j + 2] = -p[j] * s + p[j + 2] * c;
-  }
-  return out;
+  return fromHeadingFrame(fkRig(rig, agent.pose).positions, agent.heading);
 }
 
 describe('a turn as a person turns (tiny agent)', () => {
