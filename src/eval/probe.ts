@@ -29,7 +29,7 @@ import {
 } from '../metrics/index.ts';
 import { createPoseBuffers, fkRig } from '../rig/fk.ts';
 import type { Arm, Gesture } from '../rig/objective.ts';
-import { DISTANCE_BANDS, drawReachTarget, REACH_RANGES, reachPlace } from '../rig/reachTargets.ts';
+import { DISTANCE_BANDS, drawReachTarget, REACH_RANGES, reachPlace } from '../data/reachTargets.ts';
 import type { Rig } from '../rig/rig.ts';
 
 /** Azimuth positive towards the pointing arm's own side, about its shoulder's rest position. */
@@ -39,7 +39,7 @@ export const PROBE_RANGES = {
   distance: REACH_RANGES.distanceM,
 };
 export const NEAR_M = 0.7;
-export { DISTANCE_BANDS } from '../rig/reachTargets.ts';
+export { DISTANCE_BANDS } from '../data/reachTargets.ts';
 /** The most targets a probe takes: each is a portrayal per style, kept in memory. */
 export const MAX_PROBE_TARGETS = 100_000;
 const PROBE_BATCH = 256;

@@ -23,7 +23,7 @@ import {
   type PositionSequence,
 } from '../metrics/index.ts';
 import { shoulderRestPosition, type Arm } from '../rig/objective.ts';
-import { DISTANCE_BANDS, reachPlace } from '../rig/reachTargets.ts';
+import { DISTANCE_BANDS, reachPlace } from '../data/reachTargets.ts';
 import type { Rig } from '../rig/rig.ts';
 import { mirrorClip, reaimClip, rescaleWave } from './augment.ts';
 import { WAVE_MIN_REVERSALS, type ClipFlag } from './flags.ts';
@@ -47,7 +47,7 @@ export interface ImportedDatasetOptions {
 export interface ReaimRecord {
   clip: string;
   arm: Arm;
-  /** From the pointing shoulder's rest position (rig/reachTargets.ts). */
+  /** From the pointing shoulder's rest position (data/reachTargets.ts). */
   distanceM: number;
   /** Positive towards the arm's own side. */
   azimuthDeg: number;

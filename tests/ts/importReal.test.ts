@@ -27,7 +27,7 @@ import {
   REAIM_RANGES,
   importedDataset,
 } from '../../src/import/importedDataset.ts';
-import { reachPlace } from '../../src/rig/reachTargets.ts';
+import { reachPlace } from '../../src/data/reachTargets.ts';
 import { blendPoses } from '../../src/rig/pose.ts';
 import { angleBetween } from '../../src/rig/quat.ts';
 import { fingerErrorDeg, toTipSequence } from '../../src/metrics/index.ts';

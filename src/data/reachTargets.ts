@@ -5,10 +5,10 @@
  * that a third of the targets are within 0.7 m, where the elbow must bend. Training's task
  * episodes draw from the same range (training/rlanimate/reaim.py).
  */
-import type { SeededRandom } from '../data/random.ts';
-import { bodyTargetProblem } from './bodyTarget.ts';
-import { shoulderRestPosition, type Arm } from './objective.ts';
-import type { Rig } from './rig.ts';
+import type { SeededRandom } from './random.ts';
+import { bodyTargetProblem } from '../rig/bodyTarget.ts';
+import { shoulderRestPosition, type Arm } from '../rig/objective.ts';
+import type { Rig } from '../rig/rig.ts';
 
 export const REACH_RANGES = {
   azimuthDeg: [-45, 90],
